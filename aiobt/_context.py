@@ -1,0 +1,159 @@
+"""The state one tree shares with all its nodes: wake-up, task scope, timers, pending halts.
+
+Nodes reach it as ``node._context``. It is private: users see it through ``Tree``.
+"""
+
+from __future__ import annotations
+
+__all__ = ("PendingTask", "TreeContext")
+
+from collections import deque
+from collections.abc import Awaitable, Callable, Mapping
+from typing import TYPE_CHECKING, Any
+
+import anyio
+import anyio.abc
+
+from ._timers import TimerHandle, TimerQueue
+from .errors import HaltTimeoutError, NodeExecutionError, TreeStateError
+
+if TYPE_CHECKING:
+    from .nodes.tree_node import TreeNode
+
+StatusCallback = Callable[[float, "TreeNode", Any, Any], None]
+
+
+class PendingTask:
+    """A task whose node was halted: the tree awaits its end before running ``_onHalted``."""
+
+    __slots__ = ("done", "error", "finished", "node")
+
+    def __init__(self, node: TreeNode) -> None:
+        self.node = node
+        self.done = False
+        #: An exception the task raised (during its cleanup, when it was halted).
+        self.error: Exception | None = None
+        self.finished = anyio.Event()
+
+
+class TreeContext:
+    """Shared by every node of one tree (subtrees included)."""
+
+    def __init__(self, enums: Mapping[str, int], halt_timeout: float) -> None:
+        self.enums = enums
+        self.halt_timeout = halt_timeout
+        #: Invariant: the same list object for the tree's whole life; nodes hold a reference.
+        self.observers: list[StatusCallback] = []
+        self.task_group: anyio.abc.TaskGroup | None = None
+        #: Set by emit_wake_up(); cleared by whoever consumes the wake-up.
+        self.wake_flag = False
+        self._wake_event: anyio.Event | None = None
+        #: Work left by halts, in order: a halted task to await, or an _onHalted to run.
+        self.pending: deque[PendingTask | Callable[[], None]] = deque()
+        self._settling = False
+        self.timers = TimerQueue(self)
+
+    # -- wake-up ------------------------------------------------------------------------------
+    def emit_wake_up(self) -> None:
+        """Ask the tree to tick again as soon as possible."""
+        self.wake_flag = True
+        event = self._wake_event
+        if event is not None:
+            event.set()
+
+    async def wait_wake_up(self, timeout: float | None) -> bool:
+        """Wait until woken or ``timeout`` seconds passed; True if woken. Clears the flag."""
+        if not self.wake_flag:
+            event = self._wake_event = anyio.Event()
+            try:
+                if timeout is None:
+                    await event.wait()
+                else:
+                    with anyio.move_on_after(timeout):
+                        await event.wait()
+            finally:
+                self._wake_event = None
+        woken = self.wake_flag
+        self.wake_flag = False
+        return woken
+
+    # -- tasks and timers ---------------------------------------------------------------------
+    def spawn(self, func: Callable[..., Awaitable[Any]], *args: object) -> None:
+        """Start a task owned by the tree's scope."""
+        group = self.task_group
+        if group is None:
+            raise TreeStateError(
+                "this tree needs to run inside its scope to start tasks and timers: "
+                "use `async with tree:` around tick_once()/tick_exactly_once(), "
+                "or call tick_while_running(), which opens the scope itself"
+            )
+        group.start_soon(func, *args)
+
+    def call_later(self, delay: float, callback: Callable[[], None]) -> TimerHandle:
+        return self.timers.call_later(delay, callback)
+
+    async def after_timers(self) -> None:
+        """Called by the timer task after callbacks ran: finish the halts they caused."""
+        if self.pending:
+            await self.settle()
+
+    # -- halts --------------------------------------------------------------------------------
+    def defer(self, callback: Callable[[], None]) -> None:
+        """Run ``callback`` now, or after the halts still pending, to keep their order."""
+        if self.pending:
+            self.pending.append(callback)
+        else:
+            callback()
+
+    async def settle(self) -> None:
+        """Await every halted task (bounded by the halt timeout), then run what followed it.
+
+        Errors are collected so that every pending halt is finished; the first is raised.
+        Shielded: a cancelled caller still gets every cleanup and ``_onHalted`` done.
+        """
+        if self._settling:
+            # Another settle (the timer task, or the tree) is draining the queue: wait for it.
+            with anyio.CancelScope(shield=True):
+                while self._settling:
+                    await anyio.sleep(0)
+            return
+        self._settling = True
+        first_error: BaseException | None = None
+        try:
+            with anyio.CancelScope(shield=True):
+                while self.pending:
+                    item = self.pending.popleft()
+                    try:
+                        if isinstance(item, PendingTask):
+                            await self._await_task(item)
+                        else:
+                            item()
+                    except Exception as exc:  # keep going: every halt must finish
+                        if first_error is None:
+                            first_error = exc
+        finally:
+            self._settling = False
+        if first_error is not None:
+            raise first_error
+
+    async def _await_task(self, item: PendingTask) -> None:
+        if not item.done:
+            with anyio.move_on_after(self.halt_timeout):
+                await item.finished.wait()
+        node = item.node
+        if item.error is not None:
+            raise self.wrap_halt_error(node, item.error)
+        if not item.done:
+            raise HaltTimeoutError(
+                f"node '{node.full_path}' [{node.registration_id}] was halted but its task did "
+                f"not finish within the halt timeout of {self.halt_timeout:g} s: does it catch "
+                "the cancellation and keep running?"
+            )
+
+    @staticmethod
+    def wrap_halt_error(node: TreeNode, exc: Exception) -> Exception:
+        if isinstance(exc, NodeExecutionError):
+            return exc
+        wrapped = NodeExecutionError(node.full_path, node.registration_id, node.name, str(exc))
+        wrapped.__cause__ = exc
+        return wrapped

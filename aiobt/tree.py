@@ -1,0 +1,251 @@
+"""Tree: the async shell around the synchronous tick (BT.CPP include/behaviortree_cpp/bt_factory.h
+``Tree``): the scope that owns every task, the tick loops, halting and cancellation."""
+
+from __future__ import annotations
+
+__all__ = ("SubtreeInfo", "Tree")
+
+import enum
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from types import TracebackType
+from typing import TYPE_CHECKING
+
+import anyio
+import anyio.lowlevel
+
+from ._context import TreeContext
+from .errors import TreeStateError
+from .status import NodeStatus
+
+if TYPE_CHECKING:
+    from .blackboard import Blackboard
+    from .nodes.tree_node import TreeNode
+
+IDLE = NodeStatus.IDLE
+RUNNING = NodeStatus.RUNNING
+SUCCESS = NodeStatus.SUCCESS
+FAILURE = NodeStatus.FAILURE
+
+#: Re-ticks in a row (wake-ups inside ``tick_once``) between two yields to the event loop,
+#: so that a tree that keeps asking for more ticks can still be cancelled.
+_RETICKS_PER_CHECKPOINT = 64
+
+
+class _Mode(enum.Enum):
+    EXACTLY_ONCE = 0
+    ONCE = 1
+    WHILE_RUNNING = 2
+
+
+@dataclass
+class SubtreeInfo:
+    """One instantiated ``<BehaviorTree>``: the main tree first, then each SubTree instance."""
+
+    tree_id: str
+    instance_name: str
+    blackboard: Blackboard
+    nodes: list[TreeNode] = field(default_factory=list)
+
+
+class Tree:
+    """A tree created by ``BehaviorTreeFactory``.
+
+    ``async with tree:`` opens the scope that owns every task the tree starts; leaving it
+    halts what still runs (awaiting the cleanup and ``_onHalted`` of each RUNNING node).
+    ``tick_while_running()`` and ``run()`` open that scope themselves when needed.
+    """
+
+    def __init__(
+        self, root: TreeNode, context: TreeContext, subtrees: list[SubtreeInfo]
+    ) -> None:
+        self.root_node = root
+        self.subtrees = subtrees
+        self._context = context
+        self._group_cm: anyio.abc.TaskGroup | None = None
+        self._scope_depth = 0
+
+    # -- scope --------------------------------------------------------------------------------
+    async def __aenter__(self) -> Tree:
+        if self._group_cm is not None:
+            raise TreeStateError("this tree's scope is already open (nested `async with tree`)")
+        group = anyio.create_task_group()
+        await group.__aenter__()
+        self._group_cm = group
+        self._context.task_group = group
+        return self
+
+    async def __aexit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> bool | None:
+        group = self._group_cm
+        assert group is not None
+        halt_error: BaseException | None = None
+        try:
+            with anyio.CancelScope(shield=True):
+                await self._halt_everything()
+        except Exception as error:  # reported after the scope is closed, unless one is flying
+            halt_error = error
+        finally:
+            # Whatever is left (the timer task, tasks of nodes already reaped) ends here.
+            group.cancel_scope.cancel()
+            self._context.task_group = None
+            self._context.timers.reset()
+            self._group_cm = None
+            try:
+                await group.__aexit__(exc_type, exc, tb)
+            finally:
+                self._context.task_group = None
+        if halt_error is not None and exc is None:
+            raise halt_error
+        return None
+
+    @property
+    def in_scope(self) -> bool:
+        """True inside ``async with tree``."""
+        return self._group_cm is not None
+
+    def _require_scope(self, what: str) -> None:
+        if self._group_cm is None:
+            raise TreeStateError(
+                f"{what}() must be called inside the tree's scope: `async with tree: "
+                f"await tree.{what}()` (tick_while_running() and run() open it themselves)"
+            )
+
+    # -- ticking ------------------------------------------------------------------------------
+    async def tick_exactly_once(self) -> NodeStatus:
+        """Tick the root once; never re-tick, even when a node asked for it."""
+        self._require_scope("tick_exactly_once")
+        return await self._tick_root(_Mode.EXACTLY_ONCE, 0.0)
+
+    async def tick_once(self) -> NodeStatus:
+        """Tick the root, and again at once while it is RUNNING and a node asked for it."""
+        self._require_scope("tick_once")
+        return await self._tick_root(_Mode.ONCE, 0.0)
+
+    async def tick_while_running(self, sleep: float | None = 0.01) -> NodeStatus:
+        """Tick until the root returns SUCCESS, FAILURE or SKIPPED.
+
+        Between ticks it waits for a wake-up (a task finished, a timer fired, a node asked
+        for it) or at most ``sleep`` seconds; ``sleep=None`` waits for wake-ups only, which
+        suits trees whose RUNNING leaves are all coroutine actions and timers.
+        """
+        if self._group_cm is None:
+            async with self:
+                return await self._tick_root(_Mode.WHILE_RUNNING, sleep)
+        return await self._tick_root(_Mode.WHILE_RUNNING, sleep)
+
+    async def run(self, sleep: float | None = None) -> NodeStatus:
+        """Run the tree to completion, event-driven: ``tick_while_running(sleep)``."""
+        return await self.tick_while_running(sleep)
+
+    async def _tick_root(self, mode: _Mode, sleep: float | None) -> NodeStatus:
+        context = self._context
+        root = self.root_node
+        status = IDLE
+        try:
+            if context.pending:
+                await context.settle()
+            while True:
+                status = root.execute_tick()
+                if context.pending:
+                    await context.settle()
+                if mode is not _Mode.EXACTLY_ONCE:
+                    reticks = 0
+                    while status is RUNNING and context.wake_flag:
+                        context.wake_flag = False
+                        reticks += 1
+                        if reticks % _RETICKS_PER_CHECKPOINT == 0:
+                            await anyio.lowlevel.checkpoint()
+                        status = root.execute_tick()
+                        if context.pending:
+                            await context.settle()
+                if status is SUCCESS or status is FAILURE:
+                    root.reset_status()
+                if status is IDLE:
+                    continue
+                if mode is not _Mode.WHILE_RUNNING or status is not RUNNING:
+                    return status
+                if sleep is not None and sleep <= 0:
+                    context.wake_flag = False
+                    await anyio.lowlevel.checkpoint()
+                else:
+                    await context.wait_wake_up(
+                        None if sleep is None or math.isinf(sleep) else sleep
+                    )
+        except BaseException:
+            # The tree is halted before any error or cancellation leaves it: every RUNNING
+            # node is halted, its task reaped and its _onHalted run (docs/differences.md).
+            with anyio.CancelScope(shield=True):
+                await self._halt_everything(suppress=True)
+            raise
+
+    # -- halting ------------------------------------------------------------------------------
+    async def halt_tree(self) -> None:
+        """Halt every RUNNING node (awaiting their tasks' cleanup), reset the tree to IDLE.
+
+        Differs from BT.CPP: ``_onHalted`` runs once, only on nodes that were RUNNING.
+        """
+        self._require_scope("halt_tree")
+        with anyio.CancelScope(shield=True):
+            await self._halt_everything()
+
+    async def _halt_everything(self, *, suppress: bool = False) -> None:
+        context = self._context
+        try:
+            root = self.root_node
+            if root.status is RUNNING:
+                root.halt_node()
+            for node in self.iter_nodes():
+                if node.status is RUNNING:
+                    node.halt_node()
+                elif node.status is not IDLE:
+                    node.reset_status()
+            root.reset_status()
+        except Exception:
+            if not suppress:
+                await context.settle()
+                raise
+        try:
+            await context.settle()
+        except Exception:
+            if not suppress:
+                raise
+
+    # -- accessors ----------------------------------------------------------------------------
+    def root_blackboard(self) -> Blackboard:
+        """The main tree's blackboard."""
+        return self.subtrees[0].blackboard
+
+    def iter_nodes(self) -> Iterator[TreeNode]:
+        """Every node, depth-first pre-order (iterative: deep trees are fine)."""
+        stack = [self.root_node]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(list(node.iter_children())))
+
+    def apply_visitor(self, visitor: Callable[[TreeNode], object]) -> None:
+        """Call ``visitor(node)`` for every node, depth-first pre-order."""
+        for node in self.iter_nodes():
+            visitor(node)
+
+    def emit_wake_up(self) -> None:
+        """Wake ``tick_while_running`` now, e.g. after changing the blackboard from outside."""
+        self._context.emit_wake_up()
+
+    @property
+    def halt_timeout(self) -> float:
+        """Seconds a halted task gets to finish its cleanup before ``HaltTimeoutError``."""
+        return self._context.halt_timeout
+
+    @halt_timeout.setter
+    def halt_timeout(self, seconds: float) -> None:
+        self._context.halt_timeout = seconds
+
+    def __repr__(self) -> str:
+        return f"<Tree {self.subtrees[0].tree_id!r} root={self.root_node!r}>"
