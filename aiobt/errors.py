@@ -134,8 +134,10 @@ class ScriptSyntaxError(LogicError, ValueError):
         detail: what was expected and what was found.
     """
 
-    def __init__(self, detail: str, script: str, pos: int) -> None:
+    def __init__(self, detail: str, script: str, pos: int, where: str | None = None) -> None:
         self.detail = detail
+        #: Where the script was written, e.g. ``File "t.xml", line 3, <Open _skipIf="...">``.
+        self.where = where
         self.script = script
         self.pos = max(0, min(pos, len(script)))
         before = script[: self.pos]
@@ -148,14 +150,19 @@ class ScriptSyntaxError(LogicError, ValueError):
         src = lines[self.line - 1] if lines else ""
         shown = src if len(src) <= 200 else src[max(0, self.column - 100) : self.column + 100]
         offset = self.column - 1 if len(src) <= 200 else min(self.column - 1, 100)
+        prefix = f"{self.where}: " if self.where else ""
         return (
-            f"{self.detail} (at line {self.line}, column {self.column})\n"
+            f"{prefix}{self.detail} (at line {self.line}, column {self.column})\n"
             f"    {shown}\n"
             f"    {' ' * offset}^"
         )
 
+    def located(self, where: str) -> ScriptSyntaxError:
+        """The same error, saying where the script was written."""
+        return type(self)(self.detail, self.script, self.pos, where)
+
     def __reduce__(self) -> tuple[object, ...]:
-        return (type(self), (self.detail, self.script, self.pos))
+        return (type(self), (self.detail, self.script, self.pos, self.where))
 
 
 class ExecutionError(BehaviorTreeError):

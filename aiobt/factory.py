@@ -1,0 +1,341 @@
+"""BehaviorTreeFactory: node registrations, scripting enums, tree definitions, tree creation
+(BT.CPP include/behaviortree_cpp/bt_factory.h, with the API names in snake_case)."""
+
+from __future__ import annotations
+
+__all__ = ("BehaviorTreeFactory", "NodeManifest", "NodeRegistration")
+
+import enum
+import inspect
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TypeVar
+
+from .errors import LogicError, RegistrationError
+from .nodes.builtins import BUILTIN_NODES
+from .nodes.coroutine import CoroActionNode
+from .nodes.leaf import SimpleActionNode, SimpleConditionNode
+from .nodes.tree_node import NodeConfig, TreeNode
+from .ports import PortInfo, validate_port_name
+from .status import NodeType
+from .xml.model import Document, TreeDefinition
+from .xml.reader import ReaderLimits, read_file, read_text
+
+NodeBuilder = Callable[[str, NodeConfig], TreeNode]
+F = TypeVar("F", bound=Callable[..., Any])
+
+#: Seconds a halted task gets to finish its cleanup before HaltTimeoutError.
+DEFAULT_HALT_TIMEOUT = 5.0
+
+
+@dataclass(frozen=True)
+class NodeManifest:
+    """What the loader knows of a registered node type."""
+
+    registration_id: str
+    node_type: NodeType
+    ports: tuple[PortInfo, ...]
+    description: str = ""
+
+    def port(self, name: str) -> PortInfo | None:
+        for info in self.ports:
+            if info.name == name:
+                return info
+        return None
+
+
+@dataclass(frozen=True)
+class NodeRegistration:
+    """A registered ID: its manifest and how to build an instance."""
+
+    manifest: NodeManifest
+    builder: NodeBuilder
+    node_class: type[TreeNode]
+    builtin: bool = False
+
+
+def _check_ports(registration_id: str, ports: Iterable[PortInfo]) -> tuple[PortInfo, ...]:
+    result = tuple(ports)
+    seen: set[str] = set()
+    for info in result:
+        if not isinstance(info, PortInfo):
+            raise RegistrationError(
+                f"node [{registration_id}]: ports must be declared with input_port(), "
+                f"output_port() or bidirectional_port() (got {info!r})"
+            )
+        validate_port_name(info.name)
+        if info.name in seen:
+            raise RegistrationError(f"node [{registration_id}]: port [{info.name}] declared twice")
+        seen.add(info.name)
+    return result
+
+
+class BehaviorTreeFactory:
+    """Registers node types and tree definitions, and creates trees.
+
+    Args:
+        halt_timeout: seconds a halted task gets to finish its cleanup before the tree raises
+            ``HaltTimeoutError`` (per tree; ``tree.halt_timeout`` changes it later).
+        reader_limits: the XML reader's limits (size, depth, includes).
+    """
+
+    def __init__(
+        self,
+        *,
+        halt_timeout: float = DEFAULT_HALT_TIMEOUT,
+        reader_limits: ReaderLimits | None = None,
+    ) -> None:
+        self.halt_timeout = halt_timeout
+        self.reader_limits = reader_limits if reader_limits is not None else ReaderLimits()
+        self._registrations: dict[str, NodeRegistration] = {}
+        self._enums: dict[str, int] = {}
+        self._trees: dict[str, TreeDefinition] = {}
+        self._documents: list[Document] = []
+        for registration_id, node_class in BUILTIN_NODES.items():
+            self._register(registration_id, node_class, node_class, node_class.provided_ports(),
+                           builtin=True)
+
+    # -- node registration --------------------------------------------------------------------
+    def _register(
+        self,
+        registration_id: str,
+        node_class: type[TreeNode],
+        builder: NodeBuilder,
+        ports: Iterable[PortInfo],
+        *,
+        node_type: NodeType | None = None,
+        builtin: bool = False,
+        description: str = "",
+    ) -> None:
+        if not registration_id or not isinstance(registration_id, str):
+            raise RegistrationError(f"invalid registration ID {registration_id!r}")
+        if registration_id in self._registrations:
+            raise RegistrationError(f"ID [{registration_id}] already registered")
+        if registration_id in self._trees:
+            raise RegistrationError(
+                f"ID [{registration_id}] is already the ID of a registered behavior tree"
+            )
+        manifest = NodeManifest(
+            registration_id,
+            node_type if node_type is not None else node_class.node_type,
+            _check_ports(registration_id, ports),
+            description,
+        )
+        self._registrations[registration_id] = NodeRegistration(
+            manifest, builder, node_class, builtin
+        )
+
+    def register_node_type(
+        self,
+        registration_id: str,
+        node_class: type[TreeNode],
+        ports: Iterable[PortInfo] | None = None,
+    ) -> None:
+        """Register a ``TreeNode`` subclass; it is built as ``node_class(name, config)``.
+
+        ``ports`` defaults to ``node_class.provided_ports()``.
+        """
+        if not (isinstance(node_class, type) and issubclass(node_class, TreeNode)):
+            raise RegistrationError(
+                f"register_node_type({registration_id!r}, ...) needs a TreeNode subclass "
+                f"(got {node_class!r})"
+            )
+        if node_class.node_type is NodeType.UNDEFINED:
+            raise RegistrationError(
+                f"{node_class.__name__} must derive from an action, condition, control or "
+                "decorator base class"
+            )
+        declared = node_class.provided_ports() if ports is None else ports
+        self._register(registration_id, node_class, node_class, declared)
+
+    def register_builder(
+        self,
+        registration_id: str,
+        builder: NodeBuilder,
+        node_class: type[TreeNode],
+        ports: Iterable[PortInfo] = (),
+        *,
+        node_type: NodeType | None = None,
+    ) -> None:
+        """Register a function that builds instances: ``builder(name, config) -> TreeNode``."""
+        self._register(registration_id, node_class, builder, ports, node_type=node_type)
+
+    def register_simple_action(
+        self,
+        registration_id: str,
+        function: Callable[[Any], Any],
+        ports: Iterable[PortInfo] = (),
+    ) -> None:
+        """Register ``def fn(node)`` or ``async def fn(node)`` as an action.
+
+        A ``def`` runs in the tick and returns a status (or ``True``/``None`` for SUCCESS,
+        ``False`` for FAILURE). An ``async def`` is a coroutine action: the node is RUNNING
+        while its task is pending.
+        """
+        if inspect.iscoroutinefunction(function):
+
+            def build_coroutine(name: str, config: NodeConfig) -> TreeNode:
+                return CoroActionNode(name, config, function)
+
+            self._register(registration_id, CoroActionNode, build_coroutine, ports)
+        else:
+
+            def build_simple(name: str, config: NodeConfig) -> TreeNode:
+                return SimpleActionNode(name, config, function)
+
+            self._register(registration_id, SimpleActionNode, build_simple, ports)
+
+    def register_simple_condition(
+        self,
+        registration_id: str,
+        function: Callable[[Any], Any],
+        ports: Iterable[PortInfo] = (),
+    ) -> None:
+        """Register ``def fn(node)`` (or ``async def``) as a condition."""
+        if inspect.iscoroutinefunction(function):
+
+            def build_coroutine(name: str, config: NodeConfig) -> TreeNode:
+                return CoroActionNode(name, config, function)
+
+            self._register(
+                registration_id, CoroActionNode, build_coroutine, ports,
+                node_type=NodeType.CONDITION,
+            )
+        else:
+
+            def build_simple(name: str, config: NodeConfig) -> TreeNode:
+                return SimpleConditionNode(name, config, function)
+
+            self._register(registration_id, SimpleConditionNode, build_simple, ports)
+
+    def action(self, registration_id: str, ports: Iterable[PortInfo] = ()) -> Callable[[F], F]:
+        """Decorator form of ``register_simple_action``."""
+
+        def decorate(function: F) -> F:
+            self.register_simple_action(registration_id, function, ports)
+            return function
+
+        return decorate
+
+    def condition(
+        self, registration_id: str, ports: Iterable[PortInfo] = ()
+    ) -> Callable[[F], F]:
+        """Decorator form of ``register_simple_condition``."""
+
+        def decorate(function: F) -> F:
+            self.register_simple_condition(registration_id, function, ports)
+            return function
+
+        return decorate
+
+    def unregister_builder(self, registration_id: str) -> None:
+        """Forget a registration (built-ins cannot be removed)."""
+        registration = self._registrations.get(registration_id)
+        if registration is None:
+            return
+        if registration.builtin:
+            raise LogicError(f"You can not remove the builtin registration ID [{registration_id}]")
+        del self._registrations[registration_id]
+
+    def registration(self, registration_id: str) -> NodeRegistration | None:
+        return self._registrations.get(registration_id)
+
+    @property
+    def manifests(self) -> Mapping[str, NodeManifest]:
+        return {k: r.manifest for k, r in self._registrations.items()}
+
+    def registered_ids(self) -> list[str]:
+        return list(self._registrations)
+
+    # -- scripting enums ----------------------------------------------------------------------
+    def register_scripting_enum(self, name: str, value: int) -> None:
+        """Make ``name`` usable in scripts (and enum-typed ports) as ``value``."""
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise RegistrationError(f"enum [{name}] must have an integer value (got {value!r})")
+        old = self._enums.get(name)
+        if old is not None and old != value:
+            raise RegistrationError(
+                f"Registering the enum [{name}] twice with different values, first {old} "
+                f"and later {value}"
+            )
+        self._enums[name] = int(value)
+
+    def register_scripting_enums(self, enum_class: type[enum.IntEnum]) -> None:
+        """Register every member of an ``IntEnum``."""
+        for member in enum_class:
+            self.register_scripting_enum(member.name, int(member.value))
+
+    @property
+    def scripting_enums(self) -> Mapping[str, int]:
+        return self._enums
+
+    # -- tree definitions ---------------------------------------------------------------------
+    def register_behavior_tree_from_text(self, xml: str) -> None:
+        """Load every ``<BehaviorTree>`` of a document (and of its includes)."""
+        self._add_document(read_text(xml, limits=self.reader_limits))
+
+    def register_behavior_tree_from_file(self, path: str | Path) -> None:
+        """Load every ``<BehaviorTree>`` of a file; includes are relative to it."""
+        self._add_document(read_file(path, limits=self.reader_limits))
+
+    def _add_document(self, document: Document) -> None:
+        from .xml.builder import check_document
+
+        check_document(self, document)
+        for definition in document.trees:
+            self._trees[definition.tree_id] = definition
+        self._documents.append(document)
+
+    def registered_behavior_trees(self) -> list[str]:
+        return list(self._trees)
+
+    def tree_definition(self, tree_id: str) -> TreeDefinition | None:
+        return self._trees.get(tree_id)
+
+    def clear_registered_behavior_trees(self) -> None:
+        self._trees.clear()
+        self._documents.clear()
+
+    # -- tree creation ------------------------------------------------------------------------
+    def create_tree(self, tree_id: str | None = None, blackboard: Any = None) -> Any:
+        """Instantiate a registered tree. Without ``tree_id``: the ``main_tree_to_execute`` of
+        the first document, or the only registered tree."""
+        from .xml.builder import build_tree
+
+        if tree_id is None:
+            tree_id = self._default_main_tree()
+        return build_tree(self, tree_id, blackboard)
+
+    def create_tree_from_text(self, xml: str, blackboard: Any = None) -> Any:
+        """Register the trees of ``xml`` and create its main tree."""
+        return self._create_from_document(read_text(xml, limits=self.reader_limits), blackboard)
+
+    def create_tree_from_file(self, path: str | Path, blackboard: Any = None) -> Any:
+        """Register the trees of a file and create its main tree."""
+        return self._create_from_document(read_file(path, limits=self.reader_limits), blackboard)
+
+    def _create_from_document(self, document: Document, blackboard: Any) -> Any:
+        before = set(self._trees)
+        self._add_document(document)
+        main = document.main_tree_to_execute
+        if main is None and len(document.trees) == 1:
+            main = document.trees[0].tree_id
+        if main is None:
+            new = [t.tree_id for t in document.trees if t.tree_id not in before]
+            if len(new) == 1:
+                main = new[0]
+        if main is None:
+            main = self._default_main_tree()
+        return self.create_tree(main, blackboard)
+
+    def _default_main_tree(self) -> str:
+        for document in self._documents:
+            if document.main_tree_to_execute is not None:
+                return document.main_tree_to_execute
+        if len(self._trees) == 1:
+            return next(iter(self._trees))
+        raise LogicError(
+            "[main_tree_to_execute] was not specified correctly: name the tree to create, "
+            f"one of {sorted(self._trees)}"
+        )

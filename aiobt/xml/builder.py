@@ -1,0 +1,430 @@
+"""From the parsed model and the factory to a Tree (BT.CPP src/xml_parsing.cpp, instantiation).
+
+Every LogicError of a tree is raised here, when the tree is loaded or created, never at tick
+time: unknown IDs, child counts, undeclared ports, literals that do not convert, type clashes
+between ports that share an entry, script syntax errors, SubTree recursion. The walk is
+iterative, so a 5,000-deep chain of decorators builds without a RecursionError.
+"""
+
+from __future__ import annotations
+
+__all__ = ("CONDITION_ATTRIBUTES", "build_tree", "check_document")
+
+import difflib
+import re
+import itertools
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Final
+
+from .._context import TreeContext
+from ..blackboard import Blackboard
+from ..convert import convert_from_string, converter_for
+from ..errors import LogicError, PortError, ScriptSyntaxError, UnknownNodeError, XMLError
+from ..nodes.control_node import ControlNode
+from ..nodes.decorator_node import DecoratorNode
+from ..nodes.decorators.subtree_node import SubTreeNode
+from ..nodes.tree_node import Conditions, NodeConfig, TreeNode
+from ..ports import PortDirection, PortInfo, blackboard_key, is_valid_port_name
+from ..script import parse_script
+from ..status import NodeType
+from ..tree import SubtreeInfo, Tree
+from .model import Document, NodeElement, TreeDefinition
+
+if TYPE_CHECKING:
+    from ..factory import BehaviorTreeFactory, NodeRegistration
+
+#: XML attribute -> the Conditions slot it fills.
+CONDITION_ATTRIBUTES: Final = {
+    "_failureIf": "failure_if",
+    "_successIf": "success_if",
+    "_skipIf": "skip_if",
+    "_while": "while_",
+    "_onSuccess": "on_success",
+    "_onFailure": "on_failure",
+    "_post": "post",
+    "_onHalted": "on_halted",
+}
+_AUTOREMAP: Final = "_autoremap"
+_INTEGER: Final = re.compile(r"-?[0-9]+")
+_REAL: Final = re.compile(r"-?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
+_TRUE_WORDS: Final = {"true": True, "True": True, "TRUE": True, "1": True,
+                      "false": False, "False": False, "FALSE": False, "0": False}
+
+
+def _where(element: NodeElement) -> str:
+    return f"{element.location}, {element.describe()}"
+
+
+def _suggest(factory: BehaviorTreeFactory, node_id: str) -> list[str]:
+    return difflib.get_close_matches(node_id, factory.registered_ids(), n=3, cutoff=0.6)
+
+
+# -- load-time checks (registerBehaviorTreeFromText) --------------------------------------------
+def check_document(factory: BehaviorTreeFactory, document: Document) -> None:
+    """The checks BT.CPP runs when a document is registered (VerifyXML)."""
+    for definition in document.trees:
+        if factory.registration(definition.tree_id) is not None:
+            raise XMLError(
+                f"The attribute [ID] of tag <BehaviorTree> must not use the name of a "
+                f"registered Node: '{definition.tree_id}'",
+                filename=definition.filename,
+                line=definition.line,
+            )
+        for element in definition.root.iter_nodes():
+            _check_element(factory, element)
+
+
+def _check_element(factory: BehaviorTreeFactory, element: NodeElement) -> None:
+    if element.is_subtree:
+        if element.children:
+            raise element.error(f"<SubTree> with ID '{element.subtree_id}' should not have any child")
+        if element.subtree_id and factory.registration(element.subtree_id) is not None:
+            raise element.error(
+                f"<SubTree> ID '{element.subtree_id}' is the name of a registered node, "
+                "not of a behavior tree"
+            )
+        return
+    registration = factory.registration(element.node_id)
+    if registration is None:
+        raise UnknownNodeError(
+            element.node_id,
+            _suggest(factory, element.node_id),
+            filename=element.filename,
+            line=element.line,
+        )
+    node_type = registration.manifest.node_type
+    count = len(element.children)
+    if node_type is NodeType.DECORATOR and count != 1:
+        raise element.error(f"The node '{element.node_id}' must have exactly 1 child")
+    if node_type is NodeType.CONTROL and count == 0:
+        raise element.error(f"The node '{element.node_id}' must have 1 or more children")
+    if element.node_id == "TryCatch" and count < 2:
+        raise element.error("The node 'TryCatch' must have at least 2 children")
+    if node_type in (NodeType.ACTION, NodeType.CONDITION) and count:
+        raise element.error(f"The node '{element.node_id}' must not have any child")
+    if element.node_id == "ReactiveSequence":
+        asyncs = sum(1 for child in element.children if child.node_id == "AsyncSequence")
+        if asyncs > 1:
+            raise element.error("A ReactiveSequence cannot have more than one async child.")
+
+
+# -- instantiation (createTree) -----------------------------------------------------------------
+@dataclass
+class _Frame:
+    """One element still to instantiate, with the scope it lives in."""
+
+    element: NodeElement
+    parent: TreeNode | None
+    info: SubtreeInfo
+    prefix: str
+    chain: tuple[str, ...]
+
+
+class _Builder:
+    def __init__(self, factory: BehaviorTreeFactory, blackboard: Blackboard) -> None:
+        self.factory = factory
+        self.enums: Mapping[str, int] = factory.scripting_enums
+        self.context = TreeContext(self.enums, factory.halt_timeout)
+        self.blackboard = blackboard
+        self.uids = itertools.count(1)
+        self.subtrees: list[SubtreeInfo] = []
+        self.subtree_paths: set[str] = set()
+
+    def build(self, tree_id: str) -> Tree:
+        definition = self._definition(tree_id, None)
+        main = SubtreeInfo(tree_id, "", self.blackboard)
+        self.subtrees.append(main)
+        root: TreeNode | None = None
+        stack = [_Frame(definition.root, None, main, "", (tree_id,))]
+        while stack:
+            frame = stack.pop()
+            if frame.element.is_subtree:
+                node, children = self._subtree(frame)
+            else:
+                node = self._node(frame)
+                children = [
+                    _Frame(child, node, frame.info, frame.prefix, frame.chain)
+                    for child in frame.element.children
+                ]
+            frame.info.nodes.append(node)
+            if frame.parent is None:
+                root = node
+            else:
+                _attach(frame.parent, node)
+            stack.extend(reversed(children))
+        assert root is not None
+        return Tree(root, self.context, self.subtrees)
+
+    def _definition(self, tree_id: str, element: NodeElement | None) -> TreeDefinition:
+        definition = self.factory.tree_definition(tree_id)
+        if definition is None:
+            known = self.factory.registered_behavior_trees()
+            message = f"Can't find a tree with name: {tree_id}"
+            close = difflib.get_close_matches(tree_id, known, n=3, cutoff=0.6)
+            if close:
+                message += f" (did you mean {', '.join(repr(c) for c in close)}?)"
+            if element is not None:
+                raise element.error(message)
+            raise LogicError(message)
+        return definition
+
+    # -- ordinary nodes -----------------------------------------------------------------------
+    def _node(self, frame: _Frame) -> TreeNode:
+        element = frame.element
+        registration = self.factory.registration(element.node_id)
+        if registration is None:
+            raise UnknownNodeError(
+                element.node_id,
+                _suggest(self.factory, element.node_id),
+                filename=element.filename,
+                line=element.line,
+            )
+        manifest = registration.manifest
+        uid = next(self.uids)
+        name = element.instance_name
+        path = frame.prefix + name + (f"::{uid}" if name == element.node_id else "")
+        blackboard = frame.info.blackboard
+        conditions = Conditions()
+        inputs: dict[str, str] = {}
+        outputs: dict[str, str] = {}
+        others: dict[str, str] = {}
+        literals: dict[str, object] = {}
+        for attribute, value in element.attributes:
+            if attribute == "name":
+                continue
+            slot = CONDITION_ATTRIBUTES.get(attribute)
+            if slot is not None:
+                setattr(conditions, slot, self._script(element, attribute, value))
+                continue
+            if not is_valid_port_name(attribute):
+                others[attribute] = value
+                continue
+            info = manifest.port(attribute)
+            if info is None:
+                raise PortError(
+                    f"{_where(element)}: a port with name [{attribute}] is found in the XML "
+                    f"but not in the provided ports of its registered node type "
+                    f"[{manifest.registration_id}]"
+                    + _known_ports(manifest.ports)
+                )
+            self._bind_port(element, blackboard, info, value, inputs, outputs, literals)
+        for info in manifest.ports:
+            if info.name in inputs or info.name in outputs:
+                continue
+            default = info.default
+            if not isinstance(default, str):
+                continue
+            if info.direction is not PortDirection.OUTPUT:
+                inputs[info.name] = default
+            if info.direction is not PortDirection.INPUT and blackboard_key(info.name, default):
+                outputs[info.name] = default
+        config = NodeConfig(
+            blackboard,
+            input_ports=inputs,
+            output_ports=outputs,
+            enums=self.enums,
+            path=path,
+            uid=uid,
+            other_attributes=others,
+        )
+        node = self._construct(element, registration, name, config)
+        for port, value in literals.items():
+            node.set_literal(port, value)
+        self._install(node, registration.manifest.registration_id, conditions)
+        return node
+
+    def _construct(
+        self,
+        element: NodeElement,
+        registration: NodeRegistration,
+        name: str,
+        config: NodeConfig,
+    ) -> TreeNode:
+        try:
+            node = registration.builder(name, config)
+        except ScriptSyntaxError as exc:
+            raise exc.located(_where(element)) from None
+        except (LogicError, ValueError, TypeError, KeyError) as exc:
+            raise XMLError(
+                f"{element.describe()}: {exc}", filename=element.filename, line=element.line
+            ) from exc
+        if not isinstance(node, TreeNode):
+            raise XMLError(
+                f"{element.describe()}: the builder of [{element.node_id}] returned {node!r}, "
+                "not a TreeNode",
+                filename=element.filename,
+                line=element.line,
+            )
+        return node
+
+    def _install(self, node: TreeNode, registration_id: str, conditions: Conditions) -> None:
+        node.registration_id = registration_id
+        node._context = self.context
+        node._observers = self.context.observers
+        node._conditions = conditions if conditions.has_any() else None
+
+    def _script(self, element: NodeElement, attribute: str, code: str) -> Any:
+        try:
+            return parse_script(code)
+        except ScriptSyntaxError as exc:
+            raise exc.located(f'{element.location}, {element.describe()} {attribute}="{code}"') from None
+
+    def _bind_port(
+        self,
+        element: NodeElement,
+        blackboard: Blackboard,
+        info: PortInfo,
+        value: str,
+        inputs: dict[str, str],
+        outputs: dict[str, str],
+        literals: dict[str, object],
+    ) -> None:
+        direction = info.direction
+        if direction is not PortDirection.OUTPUT:
+            inputs[info.name] = value
+        if direction is not PortDirection.INPUT:
+            outputs[info.name] = value
+        key = blackboard_key(info.name, value)
+        target = info.type
+        if key is None:
+            if target is None or target is str or target is object:
+                return
+            if converter_for(target) is None:
+                return
+            try:
+                converted = convert_from_string(value, target, self.enums)
+            except ValueError as exc:
+                raise PortError(
+                    f'{_where(element)}: The port with name "{info.name}" and value "{value}" '
+                    f"can not be converted to {_type_name(target)} ({exc})"
+                ) from None
+            if direction is not PortDirection.OUTPUT:
+                literals[info.name] = converted
+            return
+        entry = blackboard.get_entry(key)
+        if entry is None:
+            blackboard.create_entry(key, target, converter_for(target) if target else None)
+            return
+        if (
+            target is not None
+            and entry.type is not None
+            and entry.type is not target
+            and entry.type is not str
+        ):
+            raise PortError(
+                f"{_where(element)}: The creation of the tree failed because the port [{key}] "
+                f"was initially created with type [{_type_name(entry.type)}] and, later type "
+                f"[{_type_name(target)}] was used somewhere else."
+            )
+
+    # -- subtrees -----------------------------------------------------------------------------
+    def _subtree(self, frame: _Frame) -> tuple[TreeNode, list[_Frame]]:
+        element = frame.element
+        subtree_id = element.subtree_id or ""
+        if subtree_id in frame.chain:
+            cycle = " -> ".join((*frame.chain[frame.chain.index(subtree_id):], subtree_id))
+            raise element.error(
+                f"Recursive behavior tree cycle detected: tree '{subtree_id}' references "
+                f"itself (directly or indirectly): {cycle}"
+            )
+        definition = self._definition(subtree_id, element)
+        uid = next(self.uids)
+        written = element.name
+        path = frame.prefix + (written if written is not None else f"{subtree_id}::{uid}")
+        if path in self.subtree_paths:
+            raise element.error(
+                f"Duplicate SubTree path detected: '{path}'. Give each SubTree instance under "
+                "the same parent a different name attribute."
+            )
+        self.subtree_paths.add(path)
+        parent_bb = frame.info.blackboard
+        child_bb = Blackboard.create(parent_bb)
+        conditions = Conditions()
+        autoremap = False
+        given: set[str] = set()
+        for attribute, value in element.attributes:
+            if attribute == "name":
+                continue
+            slot = CONDITION_ATTRIBUTES.get(attribute)
+            if slot is not None:
+                setattr(conditions, slot, self._script(element, attribute, value))
+            elif attribute == _AUTOREMAP:
+                flag = _TRUE_WORDS.get(value.strip())
+                if flag is None:
+                    raise element.error(f'_autoremap="{value}" is not a boolean')
+                autoremap = flag
+            elif is_valid_port_name(attribute):
+                given.add(attribute)
+                self._remap(child_bb, attribute, value)
+        for port in self._subtree_ports(subtree_id).values():
+            if port.name in given:
+                continue
+            if port.default is not None:
+                if not autoremap:
+                    self._remap(child_bb, port.name, port.default)
+            elif not autoremap:
+                raise element.error(
+                    f'In the <TreeNodesModel> the <Subtree ID="{subtree_id}"> is defining a '
+                    f"mandatory port called [{port.name}], but you are not remapping it"
+                )
+        child_bb.enable_autoremap(autoremap)
+        name = written if written is not None else subtree_id
+        config = NodeConfig(parent_bb, enums=self.enums, path=path, uid=uid)
+        node = SubTreeNode(name, config, subtree_id)
+        self._install(node, "SubTree", conditions)
+        info = SubtreeInfo(subtree_id, path, child_bb)
+        self.subtrees.append(info)
+        child = _Frame(definition.root, node, info, path + "/", (*frame.chain, subtree_id))
+        return node, [child]
+
+    def _subtree_ports(self, subtree_id: str) -> dict[str, Any]:
+        ports: dict[str, Any] = {}
+        for document in self.factory._documents:
+            ports.update(document.subtree_ports(subtree_id))
+        return ports
+
+    @staticmethod
+    def _remap(child_bb: Blackboard, port: str, value: str) -> None:
+        key = blackboard_key(port, value)
+        if key is not None:
+            child_bb.add_subtree_remapping(port, key)
+        else:
+            child_bb.create_local_entry(port, _subtree_literal(value))
+
+
+def _subtree_literal(text: str) -> object:
+    """BT.CPP 4.10 types SubTree literals: a whole integer -> int, a whole real -> float,
+    anything else stays the string."""
+    if _INTEGER.fullmatch(text):
+        return int(text)
+    if _REAL.fullmatch(text):
+        return float(text)
+    return text
+
+
+def _attach(parent: TreeNode, child: TreeNode) -> None:
+    if isinstance(parent, ControlNode):
+        parent.add_child(child)
+    elif isinstance(parent, DecoratorNode):
+        parent.set_child(child)
+    else:
+        raise LogicError(f"node '{parent.full_path}' cannot have children")
+
+
+def _type_name(target: Any) -> str:
+    return getattr(target, "__name__", None) or str(target)
+
+
+def _known_ports(ports: tuple[PortInfo, ...]) -> str:
+    if not ports:
+        return " (it declares no ports)"
+    return f" (its ports: {', '.join(p.name for p in ports)})"
+
+
+def build_tree(
+    factory: BehaviorTreeFactory, tree_id: str, blackboard: Blackboard | None = None
+) -> Tree:
+    """Instantiate the registered tree ``tree_id`` with ``blackboard`` as its root scope."""
+    bb = blackboard if blackboard is not None else Blackboard.create()
+    return _Builder(factory, bb).build(tree_id)
