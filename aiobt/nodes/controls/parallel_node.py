@@ -1,0 +1,163 @@
+"""ParallelNode: the ``Parallel`` control, children ticked side by side until a success or
+failure threshold is reached (BT.CPP src/controls/parallel_node.cpp)."""
+
+from __future__ import annotations
+
+__all__ = ("FAILURE_COUNT", "SUCCESS_COUNT", "ParallelNode", "resolve_threshold")
+
+from typing import ClassVar, Final
+
+from ...errors import BlackboardError, LogicError
+from ...ports import PortsList, input_port
+from ...status import NodeStatus
+from ..control_node import ControlNode
+from ..tree_node import NodeConfig
+
+IDLE = NodeStatus.IDLE
+RUNNING = NodeStatus.RUNNING
+SUCCESS = NodeStatus.SUCCESS
+FAILURE = NodeStatus.FAILURE
+SKIPPED = NodeStatus.SKIPPED
+
+SUCCESS_COUNT: Final = "success_count"
+FAILURE_COUNT: Final = "failure_count"
+
+
+def resolve_threshold(value: int, count: int) -> int:
+    """A threshold as a number of children: a negative ``value`` counts from the end, as a
+    Python index does (-1 means all ``count`` children), and never goes below 0."""
+    if value < 0:
+        return max(count + value + 1, 0)
+    return value
+
+
+class ParallelNode(ControlNode):
+    """Ticks all its children in each tick, the only control with several RUNNING children;
+    completes as soon as enough of them succeeded, or when success became impossible.
+
+    A child that completed is not ticked again until the node completes. After each child
+    (ticked or already completed), the thresholds are checked:
+
+    - SUCCESS when at least ``success_count`` children succeeded, or, with a negative
+      ``success_count``, when the successes plus the children skipped in this tick reach it.
+      The RUNNING children are halted and every child is reset.
+    - FAILURE when ``failure_count`` children failed, or when too few children are left to
+      reach ``success_count`` (so with the defaults one failure is enough). The RUNNING
+      children are halted and every child is reset.
+
+    Per child status:
+
+    - child SUCCESS / FAILURE -> recorded as completed, counted, thresholds checked.
+    - child RUNNING -> the next child is ticked; RUNNING when no threshold is reached.
+    - child SKIPPED -> counted for this tick only (ticked again next time); SKIPPED when every
+      child was skipped in this tick (unless a negative ``success_count`` made that a SUCCESS,
+      as the default ``-1`` does).
+    - child IDLE -> ``LogicError`` "[NAME]: A children should not return IDLE".
+
+    Both ports are read on every tick. More children needed than there are raises
+    ``LogicError`` "Number of children is less than threshold. Can never succeed." (or
+    "... Can never fail.").
+
+    Example::
+
+        <Parallel success_count="1" failure_count="-1">
+            <WaitForButton/>
+            <Blink/>
+        </Parallel>
+
+    Ports:
+        success_count (int, default -1): number of children that need to succeed to trigger
+            a SUCCESS; negative values count from the end (-1 = all of them).
+        failure_count (int, default 1): number of children that need to fail to trigger a
+            FAILURE; negative values count from the end.
+
+    Halt: halts the RUNNING children, resets every child and forgets the completed ones and
+    the counts.
+    """
+
+    ports: ClassVar[PortsList] = (
+        input_port(
+            SUCCESS_COUNT,
+            int,
+            -1,
+            "number of children that need to succeed to trigger a SUCCESS",
+        ),
+        input_port(
+            FAILURE_COUNT,
+            int,
+            1,
+            "number of children that need to fail to trigger a FAILURE",
+        ),
+    )
+
+    def __init__(self, name: str, config: NodeConfig) -> None:
+        super().__init__(name, config)
+        #: Indices of the children that returned SUCCESS or FAILURE in the current run.
+        #: Invariant: len(_completed) == _success + _failure.
+        self._completed: set[int] = set()
+        self._success = 0
+        self._failure = 0
+
+    def _read(self, port: str) -> int:
+        try:
+            return int(self.get_input(port))
+        except BlackboardError as exc:
+            raise BlackboardError(f"Missing parameter [{port}] in ParallelNode", exc.key) from exc
+
+    def tick(self) -> NodeStatus:
+        success_count = self._read(SUCCESS_COUNT)
+        failure_count = self._read(FAILURE_COUNT)
+        children = self.children
+        count = len(children)
+        required_success = resolve_threshold(success_count, count)
+        required_failure = resolve_threshold(failure_count, count)
+        if count < required_success:
+            raise LogicError("Number of children is less than threshold. Can never succeed.")
+        if count < required_failure:
+            raise LogicError("Number of children is less than threshold. Can never fail.")
+        if self.status is not RUNNING:
+            self.set_status(RUNNING)
+        completed = self._completed
+        skipped = 0
+        # Every tick visits every child, waiting ones included: the cost grows with the
+        # number of children. A node-level "quiescent" mechanism (a RUNNING child that will
+        # not change before its task or timer wakes the tree) would let this loop visit only
+        # the children that can have changed; the threshold checks below only depend on the
+        # counts, so they stay as they are.
+        for index in range(count):
+            if index not in completed:
+                result = children[index].execute_tick()
+                if result is RUNNING:
+                    pass
+                elif result is SUCCESS:
+                    completed.add(index)
+                    self._success += 1
+                elif result is FAILURE:
+                    completed.add(index)
+                    self._failure += 1
+                elif result is SKIPPED:
+                    skipped += 1
+                else:
+                    raise LogicError(f"[{self.name}]: A children should not return IDLE")
+            succeeded = self._success
+            if succeeded >= required_success or (
+                success_count < 0 and succeeded + skipped >= required_success
+            ):
+                self._clear()
+                self.reset_children()
+                return SUCCESS
+            failed = self._failure
+            if count - failed < required_success or failed == required_failure:
+                self._clear()
+                self.reset_children()
+                return FAILURE
+        return SKIPPED if skipped == count else RUNNING
+
+    def _clear(self) -> None:
+        self._completed.clear()
+        self._success = 0
+        self._failure = 0
+
+    def halt(self) -> None:
+        self._clear()
+        ControlNode.halt(self)

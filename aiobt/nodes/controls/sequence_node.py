@@ -1,0 +1,132 @@
+"""SequenceNode: the ``Sequence`` and ``AsyncSequence`` controls
+(BT.CPP src/controls/sequence_node.cpp)."""
+
+from __future__ import annotations
+
+__all__ = ("AsyncSequenceNode", "SequenceNode")
+
+from typing import ClassVar
+
+from ...errors import LogicError
+from ...status import NodeStatus
+from ..control_node import ControlNode
+from ..tree_node import NodeConfig
+
+IDLE = NodeStatus.IDLE
+RUNNING = NodeStatus.RUNNING
+SUCCESS = NodeStatus.SUCCESS
+FAILURE = NodeStatus.FAILURE
+SKIPPED = NodeStatus.SKIPPED
+
+
+class SequenceNode(ControlNode):
+    """Ticks its children in order and succeeds when every one of them succeeded.
+
+    Not reactive: while a child is RUNNING, the children before it are not ticked again.
+
+    - child SUCCESS -> tick the next child in the same tick; after the last one, reset every
+      child and return SUCCESS.
+    - child RUNNING -> return RUNNING; the next tick ticks the same child again.
+    - child FAILURE -> halt and reset every child, return FAILURE; the next tick starts over at
+      the first child.
+    - child SKIPPED -> go on with the next child, counting it; when every child of the run was
+      skipped, return SKIPPED instead of SUCCESS (the count runs over all ticks of one run).
+    - child IDLE -> ``LogicError`` "[NAME]: A children should not return IDLE".
+
+    ``AsyncSequence`` (``AsyncSequenceNode``) differs in one point: after a child that went from
+    IDLE to SUCCESS within this tick, when more children remain, it asks the tree for a wake-up
+    and returns RUNNING, so a reactive parent can interrupt it between two children
+    (``tick_once`` re-ticks at once, ``tick_exactly_once`` returns RUNNING). A child that had
+    been RUNNING and now succeeds does not cause a yield.
+
+    Example::
+
+        <Sequence>
+            <OpenDoor/>
+            <EnterRoom/>
+            <CloseDoor/>
+        </Sequence>
+
+    Ports: none.
+
+    Halt: halts the RUNNING child, resets every child; the next run starts at the first child
+    with a zero skip count.
+    """
+
+    #: True for ``AsyncSequence``: yield (RUNNING plus a wake-up) after a synchronous success.
+    asynch: ClassVar[bool] = False
+
+    def __init__(self, name: str, config: NodeConfig) -> None:
+        super().__init__(name, config)
+        #: The child to tick next. Invariant: 0 whenever the node is not RUNNING.
+        self._index = 0
+        #: Children skipped in the current run.
+        self._skipped = 0
+
+    def tick(self) -> NodeStatus:
+        status = self.status
+        if status is not RUNNING:
+            if status is IDLE:
+                self._skipped = 0
+            self.set_status(RUNNING)
+        children = self.children
+        count = len(children)
+        index = self._index
+        asynch = self.asynch
+        prev = IDLE
+        while index < count:
+            child = children[index]
+            if asynch:
+                prev = child.status
+            result = child.execute_tick()
+            if result is SUCCESS:
+                index += 1
+                if asynch and prev is IDLE and index < count and self._context is not None:
+                    self._index = index
+                    self.emit_wake_up()
+                    return RUNNING
+            elif result is RUNNING:
+                self._index = index
+                return RUNNING
+            elif result is FAILURE:
+                self._index = 0
+                self.reset_children()
+                return FAILURE
+            elif result is SKIPPED:
+                index += 1
+                self._skipped += 1
+            else:
+                self._index = index
+                raise LogicError(f"[{self.name}]: A children should not return IDLE")
+        all_skipped = self._skipped == count
+        self._index = 0
+        self._skipped = 0
+        self.reset_children()
+        return SKIPPED if all_skipped else SUCCESS
+
+    def halt(self) -> None:
+        self._index = 0
+        self._skipped = 0
+        ControlNode.halt(self)
+
+
+class AsyncSequenceNode(SequenceNode):
+    """``AsyncSequence``: a ``Sequence`` that yields after every child that succeeded within
+    the tick that started it (see ``SequenceNode``).
+
+    Example::
+
+        <ReactiveSequence>
+            <BatteryOK/>
+            <AsyncSequence>
+                <Step1/>
+                <Step2/>
+            </AsyncSequence>
+        </ReactiveSequence>
+
+    Ports: none.
+
+    Halt: as ``Sequence``.
+    """
+
+    asynch: ClassVar[bool] = True
