@@ -1,0 +1,4 @@
+<root BTCPP_format="4">
+  <include path="sub/broken.xml"/>
+  <BehaviorTree ID="Main"><AlwaysSuccess/></BehaviorTree>
+</root>

@@ -1,0 +1,5 @@
+<root BTCPP_format="4">
+
+  <include path="./cycle_a.xml"/>
+  <BehaviorTree ID="CycleB"><AlwaysSuccess/></BehaviorTree>
+</root>

@@ -1,0 +1,6 @@
+<root BTCPP_format="4">
+  <include path="dup_other.xml"/>
+  <BehaviorTree ID="Same">
+    <AlwaysSuccess/>
+  </BehaviorTree>
+</root>
