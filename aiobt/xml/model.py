@@ -32,7 +32,7 @@ __all__ = (
 )
 
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Final, Literal
 
 from aiobt.errors import XMLError
@@ -249,7 +249,8 @@ class Document:
         btcpp_format: the top document's ``BTCPP_format`` attribute (``"4"``) or ``None``.
         warnings: non-fatal remarks, each starting with its location (e.g. a missing
             ``BTCPP_format``, an ignored unknown element under ``<root>``).
-        included_files: the files loaded through ``<include>``, in load order.
+        included_files: the files read through ``<include>``, in the order they were read
+            (each once, as shown in messages).
     """
 
     trees: tuple[TreeDefinition, ...]
@@ -259,7 +260,7 @@ class Document:
     line: int = 1
     btcpp_format: str | None = None
     warnings: tuple[str, ...] = ()
-    included_files: tuple[str, ...] = field(default=())
+    included_files: tuple[str, ...] = ()
 
     def tree(self, tree_id: str) -> TreeDefinition | None:
         """The tree with this ID, or ``None``."""

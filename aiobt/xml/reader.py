@@ -74,8 +74,11 @@ _PORT_DIRECTIONS: Final[dict[str, PortDirection]] = {
     "inout_port": "inout",
 }
 
-#: BT.CPP basic_types.cpp ``findForbiddenChar``; ASCII control characters are refused too.
-_FORBIDDEN_CHARS: Final = frozenset(" \t\n\r<>&\"'/\\:*?|.")
+#: BT.CPP basic_types.cpp ``findForbiddenChar``: ASCII controls and `` <>&"'/\:*?|.``;
+#: non-ASCII characters are allowed.
+_FORBIDDEN_CHAR: Final = re.compile(r"[\x00-\x1f\x7f <>&\"'/\\:*?|.]")
+#: BT.CPP xml_parsing.cpp ``validateInstanceName``: ASCII controls but tab, LF and CR.
+_INSTANCE_NAME_CONTROL: Final = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
 
 #: BT.CPP basic_types.cpp ``IsReservedAttribute``: pre/post conditions, name, ID, _autoremap.
 _RESERVED_ATTRIBUTES: Final = frozenset(
@@ -139,6 +142,13 @@ class ReaderLimits:
     allow_absolute_includes: bool = False
     include_root: Path | None = None
 
+    def __post_init__(self) -> None:
+        for name in ("max_bytes", "max_depth", "max_elements"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"ReaderLimits.{name} must be at least 1")
+        if self.max_include_depth < 0:
+            raise ValueError("ReaderLimits.max_include_depth must not be negative")
+
 
 DEFAULT_LIMITS: Final = ReaderLimits()
 
@@ -150,7 +160,11 @@ _LineOf: TypeAlias = Callable[[etree._Element], int]
 
 
 def _where(filename: str | None, line: int | None) -> str:
-    return str(XMLError("", filename=filename, line=line))[:-2] or "<text>"
+    """``File "a.xml", line 3`` as XMLError writes it; ``line 3`` for text without a name."""
+    parts = [f'File "{filename}"'] if filename is not None else []
+    if line is not None:
+        parts.append(f"line {line}")
+    return ", ".join(parts) or "<text>"
 
 
 def _describe_char(char: str) -> str:
@@ -161,13 +175,8 @@ def _describe_char(char: str) -> str:
 
 
 def _forbidden_char(name: str) -> str | None:
-    for char in name:
-        code = ord(char)
-        if code >= 128:
-            continue  # non-ASCII is allowed, as BT.CPP allows UTF-8 multibyte sequences
-        if code < 32 or code == 127 or char in _FORBIDDEN_CHARS:
-            return char
-    return None
+    found = _FORBIDDEN_CHAR.search(name)
+    return found.group() if found is not None else None
 
 
 def _check_model_name(name: str, filename: str | None, line: int) -> None:
@@ -191,14 +200,14 @@ def _check_model_name(name: str, filename: str | None, line: int) -> None:
 
 def _check_instance_name(name: str, filename: str | None, line: int) -> None:
     """BT.CPP ``validateInstanceName``: only control characters (but tab, CR, LF) are refused."""
-    for char in name:
-        code = ord(char)
-        if (code < 32 and char not in "\t\n\r") or code == 127:
-            raise XMLError(
-                f"Instance name {name!r} contains invalid control character (ASCII {code})",
-                filename=filename,
-                line=line,
-            )
+    found = _INSTANCE_NAME_CONTROL.search(name)
+    if found is not None:
+        raise XMLError(
+            f"Instance name {name!r} contains invalid control character "
+            f"(ASCII {ord(found.group())})",
+            filename=filename,
+            line=line,
+        )
 
 
 def _check_port_name(name: str, filename: str | None, line: int) -> None:
@@ -234,9 +243,11 @@ def _written_name(element: etree._Element) -> str:
 
 def _written_attributes(element: etree._Element) -> list[tuple[str, str]]:
     """The attributes as written, in document order (``{uri}x`` turned back into ``p:x``)."""
+    items: list[tuple[str, str]] = [(str(key), str(value)) for key, value in element.items()]
+    if not any(key.startswith("{") for key, _ in items):
+        return items
     result: list[tuple[str, str]] = []
-    for key, value in element.items():
-        name = str(key)
+    for name, value in items:
         if name.startswith("{"):
             uri, _, local = name[1:].partition("}")
             prefix: str | None = "xml" if uri == _XML_NAMESPACE else None
@@ -246,7 +257,7 @@ def _written_attributes(element: etree._Element) -> list[tuple[str, str]]:
                         prefix = candidate
                         break
             name = f"{prefix}:{local}" if prefix else local
-        result.append((name, str(value)))
+        result.append((name, value))
     return result
 
 
@@ -437,6 +448,8 @@ class _Reader:
         self.generated_ids = 0  # BT.CPP's per-parser suffix counter for ID-less trees
         self.loaded: set[str] = set()
         self.included_files: list[str] = []
+        # Model names already found valid: a tree repeats the same few tags many times.
+        self.valid_names: set[str] = set()
 
     # -- parsing ---------------------------------------------------------------------------
 
@@ -730,7 +743,9 @@ class _Reader:
                     filename=filename,
                     line=line,
                 )
-            _check_model_name(id_value, filename, line)
+            if id_value not in self.valid_names:
+                _check_model_name(id_value, filename, line)
+                self.valid_names.add(id_value)
             node_id, explicit, subtree_id = SUBTREE_TAG, False, id_value
         elif tag in EXPLICIT_TAGS:
             if not id_value:
@@ -741,7 +756,9 @@ class _Reader:
                 )
             node_id, explicit = id_value, True
         else:
-            _check_model_name(tag, filename, line)
+            if tag not in self.valid_names:
+                _check_model_name(tag, filename, line)
+                self.valid_names.add(tag)
             if id_value is not None:
                 raise XMLError(
                     f'Attribute [ID] is not allowed in <{tag}> (found ID="{id_value}"); '
@@ -946,7 +963,11 @@ class _Reader:
         except (OSError, ValueError) as exc:
             raise fail(f"Cannot resolve {quoted}: {exc}") from None
         root = self.include_root
-        if os.path.commonpath([root, real]) != root:
+        try:
+            inside = os.path.commonpath([root, real]) == root
+        except ValueError:  # e.g. different drives on Windows
+            inside = False
+        if not inside:
             raise fail(
                 f'{quoted} resolves to "{real}", outside the include root "{root}" '
                 "(see ReaderLimits.include_root)"

@@ -825,6 +825,14 @@ class TestHardening:
         )
         assert expected == DEFAULT_LIMITS
 
+    @pytest.mark.parametrize(
+        "bad",
+        [{"max_bytes": 0}, {"max_depth": 0}, {"max_elements": 0}, {"max_include_depth": -1}],
+    )
+    def test_limits_are_checked(self, bad: dict[str, int]) -> None:
+        with pytest.raises(ValueError, match=f"ReaderLimits.{next(iter(bad))} must"):
+            ReaderLimits(**bad)  # type: ignore[arg-type]
+
     def test_5000_nested_elements_are_refused_cleanly(self) -> None:
         xml = main("<Inverter>\n" * 5000 + "<A/>" + "</Inverter>" * 5000)
         with raises_xml("Maximum XML nesting depth exceeded") as info:
