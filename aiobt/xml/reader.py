@@ -6,10 +6,12 @@ per node type, ports) belong to the builder.
 
 Checked here, each failure an :class:`~aiobt.errors.XMLError` with the file and line:
 
-* input: the size bound (before parsing); no DTD or ``<!DOCTYPE>`` at all (refused before the
-  parser runs, so no entity is expanded and no file or URL is ever read); well-formedness (the
-  parser's message, line and column); nesting depth and element count (never a
-  ``RecursionError``: nothing here recurses);
+* input: the size bound (before parsing); no DTD or ``<!DOCTYPE>`` at all (found in the prolog
+  before the parser runs, so no entity is ever expanded; the parser is also set to load no DTD,
+  no external entity and nothing from the network, and whatever slips past the prolog scan,
+  e.g. in an exotic encoding, is refused after parsing); well-formedness (the parser's message,
+  line and column); nesting depth and element count (never a ``RecursionError``: nothing here
+  recurses);
 * ``<root>``: its name, ``BTCPP_format`` (absent: a warning; anything but ``"4"``: an error),
   at most one ``<TreeNodesModel>``;
 * ``<BehaviorTree>``: exactly one child, the ``ID`` rules, tree IDs unique in the whole read;
@@ -619,16 +621,16 @@ class _Reader:
     @staticmethod
     def _read_include(element: etree._Element, filename: str | None, line: int) -> _Include:
         path = element.get("path")
+        if path is None:
+            raise XMLError(
+                "Invalid <include> tag: missing 'path' attribute", filename=filename, line=line
+            )
         if element.get("ros_pkg") is not None:
             raise XMLError(
                 "Using attribute [ros_pkg] in <include>, but aiobt has no ROS support; "
                 "use a path relative to the including file",
                 filename=filename,
                 line=line,
-            )
-        if path is None:
-            raise XMLError(
-                "Invalid <include> tag: missing 'path' attribute", filename=filename, line=line
             )
         if not path.strip():
             raise XMLError(
