@@ -1,0 +1,125 @@
+"""DelayNode: the ``Delay`` decorator (BT.CPP src/decorators/delay_node.cpp)."""
+
+from __future__ import annotations
+
+__all__ = ("DelayNode",)
+
+from typing import TYPE_CHECKING, ClassVar, Final
+
+from ...errors import BlackboardError, TreeStateError
+from ...ports import PortsList, input_port
+from ...status import NodeStatus
+from ..decorator_node import DecoratorNode
+from ..tree_node import NodeConfig
+from .timeout_node import _check_unsigned
+
+if TYPE_CHECKING:
+    from ..._timers import TimerHandle
+
+IDLE = NodeStatus.IDLE
+RUNNING = NodeStatus.RUNNING
+SUCCESS = NodeStatus.SUCCESS
+FAILURE = NodeStatus.FAILURE
+
+DELAY_MSEC: Final = "delay_msec"
+
+
+class DelayNode(DecoratorNode):
+    """Waits ``delay_msec`` milliseconds, then ticks its child.
+
+    The tick that starts the node arms a timer (even for ``delay_msec="0"``) and returns
+    RUNNING without ticking the child; so do the ticks before the timer fires. When it
+    fires (on the event loop) the tree is woken, and from the next tick on the child is
+    ticked:
+
+    - child SUCCESS or FAILURE -> the child is reset, the same status (the next start waits
+      again);
+    - child RUNNING -> RUNNING;
+    - child SKIPPED -> SKIPPED.
+
+    The node never fails by itself. ``delay_msec`` is read on every tick, used when the
+    node starts: missing or unreadable -> error "Missing parameter [delay_msec] in
+    DelayNode" when ticked; a negative literal fails the load.
+
+    Example::
+
+        <Delay delay_msec="5000">
+            <Action ID="KeepYourBreath"/>
+        </Delay>
+
+    Ports:
+        delay_msec (int >= 0, required): tick the child after a few milliseconds.
+
+    Halt: cancels the timer and halts the child if it is RUNNING; the next start waits the
+    full delay again. After SKIPPED the node ends IDLE (see ``DecoratorNode``) but its delay
+    stays over, as in BT.CPP (there the node stays RUNNING): a later tick ticks the child
+    at once. A parent's reset of the IDLE node (where BT.CPP would halt it) makes the next
+    start wait again.
+
+    Differs from BT.CPP: the timer is a callback in the tree's timer heap on the event loop,
+    not a thread.
+    """
+
+    ports: ClassVar[PortsList] = (
+        input_port(DELAY_MSEC, int, description="Tick the child after a few milliseconds"),
+    )
+
+    def __init__(self, name: str, config: NodeConfig) -> None:
+        super().__init__(name, config)
+        _check_unsigned(config, DELAY_MSEC)
+        #: A run is in progress: its timer was armed by its first tick.
+        self._started = False
+        #: The timer of the current run has fired.
+        self._complete = False
+        # Invariant: not None only while a run is in progress and waiting.
+        self._timer: TimerHandle | None = None
+
+    def tick(self) -> NodeStatus:
+        try:
+            msec: int = self.get_input(DELAY_MSEC)
+        except BlackboardError:
+            msec = -1
+        if msec < 0:
+            raise BlackboardError(f"Missing parameter [{DELAY_MSEC}] in DelayNode", DELAY_MSEC)
+        if not self._started:
+            context = self._context
+            if context is None:
+                raise TreeStateError(f"Delay node '{self.full_path}' is not part of a tree")
+            self._complete = False
+            self._started = True
+            if self.status is not RUNNING:
+                self.set_status(RUNNING)
+            self._timer = context.call_later(msec / 1000.0, self._on_delay)
+        if not self._complete:
+            return RUNNING
+        result = self.child.execute_tick()
+        if result is SUCCESS or result is FAILURE:
+            self._started = False
+            self.reset_child()
+        return result
+
+    def _on_delay(self) -> None:
+        """Timer callback, in the tree's timer task."""
+        self._timer = None
+        self._complete = True
+        self.emit_wake_up()
+
+    def _cancel_timer(self) -> None:
+        timer = self._timer
+        if timer is not None:
+            self._timer = None
+            timer.cancel()
+
+    def halt(self) -> None:
+        self._started = False
+        self._cancel_timer()
+        super().halt()
+
+    def reset_status(self) -> None:
+        if self.status is IDLE:
+            # Only a parent resets an IDLE node, where BT.CPP (whose node stayed RUNNING
+            # after returning SKIPPED) would halt it: drop what that halt drops.
+            self._started = False
+            self._cancel_timer()
+        else:
+            super().reset_status()

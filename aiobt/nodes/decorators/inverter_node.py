@@ -1,0 +1,52 @@
+"""InverterNode: the ``Inverter`` decorator (BT.CPP src/decorators/inverter_node.cpp)."""
+
+from __future__ import annotations
+
+__all__ = ("InverterNode",)
+
+from ...errors import LogicError
+from ...status import NodeStatus
+from ..decorator_node import DecoratorNode
+
+RUNNING = NodeStatus.RUNNING
+SUCCESS = NodeStatus.SUCCESS
+FAILURE = NodeStatus.FAILURE
+SKIPPED = NodeStatus.SKIPPED
+
+
+class InverterNode(DecoratorNode):
+    """Swaps SUCCESS and FAILURE of its child.
+
+    - child SUCCESS -> the child is reset, FAILURE;
+    - child FAILURE -> the child is reset, SUCCESS;
+    - child RUNNING -> RUNNING;
+    - child SKIPPED -> SKIPPED;
+    - child IDLE -> error "[NAME]: A children should not return IDLE".
+
+    The node is RUNNING while its child ticks (observers see IDLE -> RUNNING -> result).
+
+    Example::
+
+        <Inverter>
+            <Condition ID="IsDoorOpen"/>
+        </Inverter>
+
+    Ports: none.
+
+    Halt: halts the child if it is RUNNING and resets it.
+    """
+
+    def tick(self) -> NodeStatus:
+        if self.status is not RUNNING:
+            self.set_status(RUNNING)
+        child = self.child
+        result = child.execute_tick()
+        if result is SUCCESS:
+            self.reset_child()
+            return FAILURE
+        if result is FAILURE:
+            self.reset_child()
+            return SUCCESS
+        if result is RUNNING or result is SKIPPED:
+            return result
+        raise LogicError(f"[{self.name}]: A children should not return IDLE")

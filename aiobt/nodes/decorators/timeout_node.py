@@ -1,0 +1,154 @@
+"""TimeoutNode: the ``Timeout`` decorator (BT.CPP src/decorators/timeout_node.cpp)."""
+
+from __future__ import annotations
+
+__all__ = ("TimeoutNode",)
+
+from typing import TYPE_CHECKING, ClassVar, Final
+
+from ...convert import convert_from_string
+from ...errors import BlackboardError, PortError, TreeStateError
+from ...ports import PortsList, blackboard_key, input_port
+from ...status import NodeStatus
+from ..decorator_node import DecoratorNode
+from ..tree_node import NodeConfig
+
+if TYPE_CHECKING:
+    from ..._timers import TimerHandle
+
+IDLE = NodeStatus.IDLE
+RUNNING = NodeStatus.RUNNING
+SUCCESS = NodeStatus.SUCCESS
+FAILURE = NodeStatus.FAILURE
+SKIPPED = NodeStatus.SKIPPED
+
+MSEC: Final = "msec"
+
+
+def _check_unsigned(config: NodeConfig, port: str) -> None:
+    """BT.CPP's port is ``unsigned``: a negative literal fails the load."""
+    text = config.input_ports.get(port)
+    if text is None or blackboard_key(port, text) is not None:
+        return
+    try:
+        value = convert_from_string(text, int)
+    except ValueError:
+        return  # the builder reports literals that are not integers
+    if isinstance(value, int) and value < 0:
+        raise PortError(
+            f'The port with name "{port}" and value "{text}" can not be converted to unsigned int'
+        )
+
+
+class TimeoutNode(DecoratorNode):
+    """Halts its child if it is still RUNNING ``msec`` milliseconds after it started.
+
+    The tick that starts the node arms a timer (none for ``msec="0"``: the node is then a
+    pass-through). Until the deadline:
+
+    - child SUCCESS or FAILURE -> the timer is cancelled, the child is reset, the same
+      status;
+    - child RUNNING -> RUNNING;
+    - child SKIPPED -> SKIPPED (the timer stays armed, as in BT.CPP).
+
+    At the deadline, on the event loop and not inside a tick: if the child is RUNNING it is
+    halted (a coroutine child's task is cancelled; the tree awaits its cleanup, then runs
+    its ``_onHalted``) and the tree is woken; the next tick returns FAILURE without ticking
+    the child.
+
+    ``msec`` is read on every tick, used when the node starts: missing or unreadable ->
+    error "Missing parameter [msec] in TimeoutNode" when ticked; a negative literal fails
+    the load.
+
+    Example::
+
+        <Timeout msec="5000">
+            <Action ID="KeepYourBreath"/>
+        </Timeout>
+
+    Ports:
+        msec (int >= 0, required): after a certain amount of time, halt() the child if it
+            is still running.
+
+    Halt: cancels the timer and halts the child if it is RUNNING; the next start arms a
+    new timer. After SKIPPED the node ends IDLE (see ``DecoratorNode``) but keeps its
+    timer, as BT.CPP keeps it (there the node stays RUNNING); a parent's reset of the IDLE
+    node (where BT.CPP would halt it) cancels the timer.
+
+    Differs from BT.CPP: the timer is a callback in the tree's timer heap on the event loop,
+    not a thread; an idle tree full of armed Timeouts uses no CPU.
+    """
+
+    ports: ClassVar[PortsList] = (
+        input_port(
+            MSEC,
+            int,
+            description="After a certain amount of time, halt() the child if it is still running.",
+        ),
+    )
+
+    def __init__(self, name: str, config: NodeConfig) -> None:
+        super().__init__(name, config)
+        _check_unsigned(config, MSEC)
+        #: A run is in progress: the deadline (if any) was armed by its first tick.
+        self._started = False
+        #: Set by the timer callback after it halted the child; the next tick fails.
+        self._child_halted = False
+        # Invariant: not None only while a run is in progress and its deadline has not passed.
+        self._timer: TimerHandle | None = None
+
+    def tick(self) -> NodeStatus:
+        try:
+            msec: int = self.get_input(MSEC)
+        except BlackboardError:
+            msec = -1
+        if msec < 0:
+            raise BlackboardError(f"Missing parameter [{MSEC}] in TimeoutNode", MSEC)
+        if not self._started:
+            self._started = True
+            if self.status is not RUNNING:
+                self.set_status(RUNNING)
+            self._child_halted = False
+            if msec > 0:
+                context = self._context
+                if context is None:
+                    raise TreeStateError(f"Timeout node '{self.full_path}' is not part of a tree")
+                self._timer = context.call_later(msec / 1000.0, self._on_deadline)
+        if self._child_halted:
+            self._started = False
+            return FAILURE
+        result = self.child.execute_tick()
+        if result is SUCCESS or result is FAILURE:
+            self._started = False
+            self._cancel_timer()
+            self.reset_child()
+        return result
+
+    def _on_deadline(self) -> None:
+        """Timer callback, in the tree's timer task."""
+        self._timer = None
+        child = self._child
+        if child is not None and child.status is RUNNING:
+            self._child_halted = True
+            self.reset_child()
+            self.emit_wake_up()
+
+    def _cancel_timer(self) -> None:
+        timer = self._timer
+        if timer is not None:
+            self._timer = None
+            timer.cancel()
+
+    def halt(self) -> None:
+        self._started = False
+        self._cancel_timer()
+        super().halt()
+
+    def reset_status(self) -> None:
+        if self.status is IDLE:
+            # Only a parent resets an IDLE node, where BT.CPP (whose node stayed RUNNING
+            # after returning SKIPPED) would halt it: drop what that halt drops.
+            self._started = False
+            self._cancel_timer()
+        else:
+            super().reset_status()
