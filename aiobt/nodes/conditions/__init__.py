@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
-__all__ = ("NODES",)
+__all__ = ("NODES", "ScriptCondition")
 
 from ..tree_node import TreeNode
+from .script_condition import ScriptCondition as ScriptCondition
 
-NODES: dict[str, type[TreeNode]] = {}
+NODES: dict[str, type[TreeNode]] = {
+    "ScriptCondition": ScriptCondition,
+}

@@ -1,0 +1,106 @@
+"""The ``code`` port shared by Script and ScriptCondition: read, parse once, re-parse on change.
+
+BT.CPP keeps this logic twice, as ``loadExecutor()`` in actions/script_node.h and
+actions/script_condition.h; aiobt keeps it once, here.
+"""
+
+from __future__ import annotations
+
+__all__ = ("CODE", "ScriptCode", "code_as_text")
+
+from typing import Final
+
+from ...blackboard import EMPTY
+from ...convert import number_to_string
+from ...errors import BlackboardError, LogicError, ScriptError, ScriptSyntaxError
+from ...ports import blackboard_key
+from ...script import CompiledScript, parse_script
+from ..tree_node import TreeNode
+
+#: The port name, verbatim from BT.CPP.
+CODE: Final = "code"
+
+
+def code_as_text(value: object) -> str:
+    """A ``code`` value read from the blackboard, as the text of a script.
+
+    BT.CPP reads the port as ``std::string``: numbers turn into their decimal text.
+    """
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (int, float)):
+        return number_to_string(value)
+    return str(value)
+
+
+class ScriptCode:
+    """The script of one node's ``code`` port.
+
+    A literal ``code`` is parsed once, when the node is created. ``code="{key}"`` reads the
+    text from the blackboard: when the node is created (the entry must exist and hold text)
+    and again on every tick, re-parsing only when the text changed.
+
+    Args:
+        node: the node that owns the port.
+        owner: the node kind named in errors (``"Script"``, ``"ScriptCondition"``).
+        allow_empty: whether ``code=""`` is accepted (as a script that does nothing).
+
+    Raises:
+        LogicError: the port has no value, or refers to an entry that is missing or empty
+            ("Missing port [code] in Script"); ``code=""`` when ``allow_empty`` is false.
+        ScriptSyntaxError: the code does not parse (all-blank code is "Empty Script").
+    """
+
+    __slots__ = ("_allow_empty", "_key", "_node", "_owner", "_text", "dynamic", "script")
+
+    def __init__(self, node: TreeNode, owner: str, *, allow_empty: bool) -> None:
+        self._node = node
+        self._owner = owner
+        self._allow_empty = allow_empty
+        text = node.config.input_ports.get(CODE)
+        #: The blackboard key the code is read from, or None for a literal.
+        self._key = blackboard_key(CODE, text) if text is not None else None
+        #: True when the code is read from the blackboard on every tick.
+        self.dynamic = self._key is not None
+        #: Invariant: ``script`` is the compiled form of ``_text`` (None for ``""``).
+        self._text = ""
+        self.script: CompiledScript | None = None
+        self._load(self._read(LogicError))
+
+    def current(self) -> CompiledScript | None:
+        """The script to run now: re-read from the blackboard when the code is dynamic.
+
+        Raises:
+            ScriptError: the entry holding the code is missing or empty.
+            ScriptSyntaxError: the new code does not parse.
+        """
+        if self.dynamic:
+            text = self._read(ScriptError)
+            if text != self._text:
+                self._load(text)
+        return self.script
+
+    def _read(self, error: type[LogicError] | type[ScriptError]) -> str:
+        node = self._node
+        key = self._key
+        if key is not None:
+            # Fast path that skips get_input: the port is untyped or a string.
+            entry = node.config.blackboard.get_entry(key)
+            if entry is None or entry.value is EMPTY:
+                raise error(f"Missing port [{CODE}] in {self._owner}")
+            return code_as_text(entry.value)
+        try:
+            value = node.get_input(CODE)
+        except BlackboardError:
+            raise error(f"Missing port [{CODE}] in {self._owner}") from None
+        return code_as_text(value)
+
+    def _load(self, text: str) -> None:
+        if text == "":
+            if not self._allow_empty:
+                raise ScriptSyntaxError("Empty Script", text, 0)
+            script = None
+        else:
+            script = parse_script(text)  # all-blank code: "Empty Script"
+        self.script = script
+        self._text = text
