@@ -1,0 +1,246 @@
+"""SetBlackboard: writes a literal string or copies an entry into the entry named by
+``output_key``, with BT.CPP 4.10's typing rules (spec §5.22, §9.6 item 82)."""
+
+from __future__ import annotations
+
+import pytest
+
+import aiobt
+from aiobt import Blackboard, NodeExecutionError, NodeStatus
+from aiobt.blackboard import EMPTY
+
+SUCCESS = NodeStatus.SUCCESS
+FAILURE = NodeStatus.FAILURE
+
+
+# The anyio marker at collection time lets pytest combine backends with parametrize.
+pytestmark = pytest.mark.anyio
+
+
+def wrap(body: str, *subtrees: str) -> str:
+    return (
+        f'<root BTCPP_format="4" main_tree_to_execute="Main">'
+        f'<BehaviorTree ID="Main">{body}</BehaviorTree>{"".join(subtrees)}</root>'
+    )
+
+
+def make_tree(body: str, bb: Blackboard | None = None, *subtrees: str) -> aiobt.Tree:
+    tree: aiobt.Tree = aiobt.BehaviorTreeFactory().create_tree_from_text(wrap(body, *subtrees), bb)
+    return tree
+
+
+async def tick(tree: aiobt.Tree) -> NodeStatus:
+    async with tree:
+        return await tree.tick_exactly_once()
+
+
+async def tick_error(tree: aiobt.Tree, match: str | None = None) -> NodeExecutionError:
+    """The error of one tick, caught inside the tree's scope (which would group it)."""
+    async with tree:
+        with pytest.raises(NodeExecutionError, match=match) as info:
+            await tree.tick_exactly_once()
+    return info.value
+
+
+async def test_literal_into_new_key_creates_a_string_typed_entry() -> None:
+    tree = make_tree('<SetBlackboard value="42" output_key="k"/>')
+    assert await tick(tree) is SUCCESS
+    entry = tree.root_blackboard().get_entry("k")
+    assert entry is not None
+    assert (entry.value, entry.type, entry.sequence_id) == ("42", str, 1)
+
+
+async def test_literal_entry_is_string_locked_for_later_scripts() -> None:
+    """BT.CPP 4.10: ``k := 6`` after SetBlackboard fails with a type error."""
+    tree = make_tree(
+        '<Sequence><SetBlackboard value="42" output_key="k"/><Script code="k := 6"/></Sequence>'
+    )
+    error = await tick_error(tree)
+    assert error.registration_id == "Script"
+    assert tree.root_blackboard().get("k") == "42"
+
+
+async def test_empty_literal_is_written() -> None:
+    tree = make_tree('<SetBlackboard value="" output_key="k"/>')
+    assert await tick(tree) is SUCCESS
+    assert tree.root_blackboard().get("k") == ""
+
+
+async def test_copy_takes_the_type_and_value_of_the_source() -> None:
+    bb = Blackboard.create()
+    bb.set("src", 5)
+    tree = make_tree('<SetBlackboard value="{src}" output_key="dst"/>', bb)
+    assert await tick(tree) is SUCCESS
+    entry = bb.get_entry("dst")
+    assert entry is not None
+    assert (entry.value, entry.type) == (5, int)
+
+
+async def test_copy_of_a_script_value_can_be_used_in_arithmetic() -> None:
+    tree = make_tree(
+        '<Sequence><Script code="a := 5"/><SetBlackboard value="{a}" output_key="b"/>'
+        '<Script code="r := b + 1"/></Sequence>'
+    )
+    assert await tick(tree) is SUCCESS
+    assert tree.root_blackboard().get("r") == 6.0
+
+
+@pytest.mark.parametrize("value", [" {src} ", "{src}"])
+async def test_copy_source_pointer_may_have_surrounding_spaces(value: str) -> None:
+    bb = Blackboard.create()
+    bb.set("src", 3)
+    tree = make_tree(f'<SetBlackboard value="{value}" output_key="dst"/>', bb)
+    assert await tick(tree) is SUCCESS
+    assert bb.get("dst") == 3
+
+
+async def test_copy_of_a_never_written_source_fails_and_leaves_destination_empty() -> None:
+    tree = make_tree('<SetBlackboard value="{nope}" output_key="dst"/>')
+    assert await tick(tree) is FAILURE
+    bb = tree.root_blackboard()
+    assert sorted(bb.get_keys()) == ["dst", "nope"]
+    dst = bb.get_entry("dst")
+    assert dst is not None
+    assert dst.value is EMPTY
+
+
+async def test_copy_of_a_removed_source_is_an_error() -> None:
+    bb = Blackboard.create()
+    bb.set("src", 1)
+    tree = make_tree(
+        '<Sequence><UnsetBlackboard key="src"/>'
+        '<SetBlackboard value="{src}" output_key="dst"/></Sequence>',
+        bb,
+    )
+    await tick_error(tree, r"Can't find the port referred by \[value\]")
+
+
+async def test_copy_value_equals_sign_copies_the_entry_named_value() -> None:
+    """Differs from BT.CPP, which looks up the key "=" and fails."""
+    bb = Blackboard.create()
+    bb.set("value", 3)
+    tree = make_tree('<SetBlackboard value="{=}" output_key="dst"/>', bb)
+    assert await tick(tree) is SUCCESS
+    assert bb.get("dst") == 3
+
+
+# The port ``num_cycles="{n}"`` of Repeat declares ``n`` as an int entry when the tree is built.
+_INT_N = '<Repeat num_cycles="{n}"><AlwaysSuccess/></Repeat>'
+
+
+@pytest.mark.parametrize(("text", "expected"), [("3", 3), ("2.5", 2), ("0", 0)])
+async def test_string_into_typed_entry_is_converted(text: str, expected: int) -> None:
+    tree = make_tree(f'<Sequence><SetBlackboard value="{text}" output_key="n"/>{_INT_N}</Sequence>')
+    assert await tree.tick_while_running() is SUCCESS
+    entry = tree.root_blackboard().get_entry("n")
+    assert entry is not None
+    assert (entry.value, type(entry.value), entry.type) == (expected, int, int)
+
+
+async def test_string_into_typed_entry_that_does_not_convert_is_an_error() -> None:
+    tree = make_tree(f'<Sequence><SetBlackboard value="abc" output_key="n"/>{_INT_N}</Sequence>')
+    await tick_error(tree, r"Can't convert string \[abc\] to type \[int\]")
+
+
+async def test_string_into_existing_int_entry_is_converted() -> None:
+    bb = Blackboard.create()
+    bb.set("x", 1)
+    tree = make_tree('<SetBlackboard value="7" output_key="x"/>', bb)
+    assert await tick(tree) is SUCCESS
+    assert bb.get("x") == 7
+
+
+async def test_untyped_destination_takes_the_value_and_stays_untyped() -> None:
+    """Differs from BT.CPP, which stores an empty value when writing a literal here."""
+    bb = Blackboard.create()
+    bb.create_entry("x")
+    bb.set("n", 5)
+    tree = make_tree(
+        '<Sequence><SetBlackboard value="7" output_key="x"/>'
+        '<SetBlackboard value="{n}" output_key="x"/></Sequence>',
+        bb,
+    )
+    assert await tick(tree) is SUCCESS
+    entry = bb.get_entry("x")
+    assert entry is not None
+    assert (entry.value, entry.type, entry.sequence_id) == (5, None, 2)
+
+
+async def test_copy_of_a_number_that_fits_a_typed_destination_is_converted() -> None:
+    """Differs from BT.CPP, whose set<Any> refuses any other type ("once declared ...")."""
+    bb = Blackboard.create()
+    bb.set("x", 1.5)
+    bb.set("y", 3)
+    tree = make_tree('<SetBlackboard value="{y}" output_key="x"/>', bb)
+    assert await tick(tree) is SUCCESS
+    assert (bb.get("x"), type(bb.get("x"))) == (3.0, float)
+
+
+async def test_type_clash_with_typed_destination_is_a_blackboard_error() -> None:
+    bb = Blackboard.create()
+    bb.set("x", 1)
+    bb.set("y", 2.5)
+    tree = make_tree('<SetBlackboard value="{y}" output_key="x"/>', bb)
+    await tick_error(tree, "once declared, the type of a port shall not")
+    assert bb.get("x") == 1
+
+
+async def test_output_key_from_blackboard_names_the_destination() -> None:
+    bb = Blackboard.create()
+    bb.set("k", "dst")
+    tree = make_tree('<SetBlackboard value="5" output_key="{k}"/>', bb)
+    assert await tick(tree) is SUCCESS
+    assert (bb.get("k"), bb.get("dst")) == ("dst", "5")
+
+
+async def test_root_prefixed_output_key_writes_the_root_blackboard() -> None:
+    tree = make_tree(
+        '<SubTree ID="Sub"/>',
+        None,
+        '<BehaviorTree ID="Sub"><SetBlackboard value="5" output_key="@g"/></BehaviorTree>',
+    )
+    assert await tick(tree) is SUCCESS
+    assert tree.root_blackboard().get("g") == "5"
+
+
+async def test_string_typed_parent_entry_refuses_a_double_from_an_autoremapped_subtree() -> None:
+    """Conformance case set_blackboard_into_subtree_remap: BT.CPP 4.10 raises here (4.8.2,
+    whose SubTree literals are strings, stores "2.2")."""
+    tree = make_tree(
+        '<Sequence><SetBlackboard output_key="pos" value="0"/>'
+        '<SubTree ID="Upd" _autoremap="true" new_pos="2.2"/></Sequence>',
+        None,
+        '<BehaviorTree ID="Upd"><Sequence><SetBlackboard output_key="pos" value="3.0"/>'
+        '<SetBlackboard output_key="pos" value="{new_pos}"/></Sequence></BehaviorTree>',
+    )
+    error = await tick_error(tree, "once declared, the type of a port shall not change")
+    assert error.node_path == "Upd::3/SetBlackboard::6"
+    assert tree.root_blackboard().get("pos") == "3.0"
+
+
+@pytest.mark.parametrize(
+    ("body", "fragment"),
+    [
+        ('<SetBlackboard value="1"/>', "missing port [output_key]"),
+        ('<SetBlackboard output_key="x"/>', "missing port [value]"),
+        ('<SetBlackboard value="1" output_key=""/>', "port [output_key] is empty"),
+    ],
+)
+async def test_missing_ports_fail_the_tick(body: str, fragment: str) -> None:
+    tree = make_tree(body)
+    error = await tick_error(tree)
+    assert fragment in str(error)
+
+
+async def test_set_blackboard_halt_resets_status_only() -> None:
+    tree = make_tree('<SetBlackboard value="1" output_key="x"/>')
+    node = tree.root_node
+    async with tree:
+        assert await tree.tick_exactly_once() is SUCCESS
+        node.set_status(SUCCESS)
+        node.halt_node()
+        assert node.status is NodeStatus.IDLE
+        assert await tree.tick_exactly_once() is SUCCESS
+    entry = tree.root_blackboard().get_entry("x")
+    assert entry is not None
+    assert entry.sequence_id == 2
