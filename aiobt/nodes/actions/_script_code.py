@@ -87,12 +87,13 @@ class ScriptCode:
             # Fast path that skips get_input: the port is untyped or a string.
             entry = node.config.blackboard.get_entry(key)
             if entry is None or entry.value is EMPTY:
-                raise error(f"Missing port [{CODE}] in {self._owner}")
+                state = "missing" if entry is None else "empty"
+                raise error(f"Missing port [{CODE}] in {self._owner} (entry [{key}] is {state})")
             return code_as_text(entry.value)
         try:
             value = node.get_input(CODE)
-        except BlackboardError:
-            raise error(f"Missing port [{CODE}] in {self._owner}") from None
+        except BlackboardError as exc:
+            raise error(f"Missing port [{CODE}] in {self._owner} ({exc})") from None
         return code_as_text(value)
 
     def _load(self, text: str) -> None:

@@ -82,8 +82,8 @@ class SetBlackboardNode(SyncActionNode):
         bb = config.blackboard
         try:
             output_key = code_as_text(self.get_input(OUTPUT_KEY))
-        except BlackboardError:
-            raise BlackboardError(f"missing port [{OUTPUT_KEY}]", OUTPUT_KEY) from None
+        except BlackboardError as exc:
+            raise BlackboardError(f"missing port [{OUTPUT_KEY}] ({exc})", OUTPUT_KEY) from None
         if not output_key:
             raise BlackboardError(f"port [{OUTPUT_KEY}] is empty: it must name an entry", "")
         text = config.input_ports.get(VALUE)

@@ -64,8 +64,10 @@ class SleepNode(StatefulActionNode):
     def on_start(self) -> NodeStatus:
         try:
             msec = self.get_input(MSEC)
-        except BlackboardError:
-            raise BlackboardError(f"Missing parameter [{MSEC}] in SleepNode", MSEC) from None
+        except BlackboardError as exc:
+            raise BlackboardError(
+                f"Missing parameter [{MSEC}] in SleepNode ({exc})", MSEC
+            ) from None
         if msec < 0:
             raise BlackboardError(
                 f"Invalid [{MSEC}] in SleepNode: {msec} (it must be 0 or more)", MSEC

@@ -40,7 +40,7 @@ class UnsetBlackboardNode(SyncActionNode):
     def tick(self) -> NodeStatus:
         try:
             key = self.get_input(KEY)
-        except BlackboardError:
-            raise BlackboardError(f"missing input port [{KEY}]", KEY) from None
+        except BlackboardError as exc:
+            raise BlackboardError(f"missing input port [{KEY}] ({exc})", KEY) from None
         self.config.blackboard.unset(key)
         return SUCCESS

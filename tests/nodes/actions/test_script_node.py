@@ -192,3 +192,13 @@ async def test_script_halt_resets_status_and_keeps_the_compiled_script(
         assert node.status is NodeStatus.IDLE
         assert await tree.tick_exactly_once() is SUCCESS
     assert parse_count == ["n := 1"]
+
+
+async def test_script_sees_the_factory_scripting_enums() -> None:
+    factory = aiobt.BehaviorTreeFactory()
+    factory.register_scripting_enum("RED", 1)
+    tree = factory.create_tree_from_text(wrap('<Script code="c := RED; d := RED + 1"/>'))
+    async with tree:
+        assert await tree.tick_exactly_once() is SUCCESS
+    bb = tree.root_blackboard()
+    assert (bb.get("c"), bb.get("d")) == (1.0, 2.0)

@@ -136,3 +136,13 @@ async def test_script_condition_halt_resets_status_only() -> None:
         node.halt_node()
         assert node.status is NodeStatus.IDLE
         assert await tree.tick_exactly_once() is SUCCESS
+
+
+async def test_script_condition_sees_the_factory_scripting_enums() -> None:
+    factory = aiobt.BehaviorTreeFactory()
+    factory.register_scripting_enum("RED", 1)
+    bb = Blackboard.create()
+    bb.set("color", 1)
+    tree = factory.create_tree_from_text(wrap('<ScriptCondition code="color == RED"/>'), bb)
+    async with tree:
+        assert await tree.tick_exactly_once() is SUCCESS
