@@ -97,7 +97,12 @@ class Tree:
             self._context.timers.reset()
             self._group_cm = None
             try:
-                await group.__aexit__(exc_type, exc, tb)
+                if exc is not None and not isinstance(exc, anyio.get_cancelled_exc_class()):
+                    # Our tasks never raise, so the group has nothing to add: let the user's
+                    # exception leave `async with tree:` as it is, not inside an ExceptionGroup.
+                    await group.__aexit__(None, None, None)
+                else:
+                    await group.__aexit__(exc_type, exc, tb)
             finally:
                 self._context.task_group = None
         if halt_error is not None and exc is None:

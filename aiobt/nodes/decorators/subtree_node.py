@@ -13,6 +13,8 @@ from ..tree_node import NodeConfig
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
+SUCCESS = NodeStatus.SUCCESS
+FAILURE = NodeStatus.FAILURE
 
 
 class SubTreeNode(DecoratorNode):
@@ -48,4 +50,10 @@ class SubTreeNode(DecoratorNode):
     def tick(self) -> NodeStatus:
         if self.status is IDLE:
             self.set_status(RUNNING)
-        return self.child.execute_tick()
+        child = self.child
+        result = child.execute_tick()
+        if result is SUCCESS or result is FAILURE:
+            # Reset before this node's own status changes: observers see the subtree's root
+            # go back to IDLE first, as in BT.CPP.
+            child.reset_status()
+        return result

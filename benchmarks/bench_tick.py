@@ -1,0 +1,169 @@
+"""Tick cost of the same trees in aiobt, py_trees and BT.CPP (behaviortreepy), in one run.
+
+Trees, each with Python leaves that succeed:
+  wide   a Sequence of 10 Sequences of 100 leaves (1,011 nodes per tick);
+  deep   a chain of 400 nested Sequences over one leaf (401 nodes per tick);
+  leaf   one leaf (1 node per tick: the fixed cost of a tick).
+``wide+pre`` is ``wide`` with a ``_skipIf="false"`` pre-condition and a ``_post`` script on
+every leaf in aiobt and BT.CPP (py_trees has no equivalent).
+
+Prints microseconds per node-tick and the ratios. Run: ``python benchmarks/bench_tick.py``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+import anyio
+
+import aiobt
+
+ROUNDS = 5  # best of ROUNDS; each round runs enough ticks to last about 0.2 s
+
+
+def _xml_wide(leaf: str) -> str:
+    inner = "".join(f"<Sequence>{leaf * 100}</Sequence>" for _ in range(10))
+    return _wrap(f"<Sequence>{inner}</Sequence>")
+
+
+def _xml_deep(leaf: str, depth: int = 400) -> str:
+    return _wrap("<Sequence>" * depth + leaf + "</Sequence>" * depth)
+
+
+def _wrap(body: str) -> str:
+    return f'<root BTCPP_format="4"><BehaviorTree ID="Main">{body}</BehaviorTree></root>'
+
+
+PLAIN_LEAF = "<Leaf/>"
+PRE_LEAF = '<Leaf _skipIf="false" _post="n := 1"/>'
+
+TREES: dict[str, tuple[str, int]] = {
+    "wide": (_xml_wide(PLAIN_LEAF), 1011),
+    "deep": (_xml_deep(PLAIN_LEAF), 401),
+    "leaf": (_wrap(PLAIN_LEAF), 1),
+    "wide+pre": (_xml_wide(PRE_LEAF), 1011),
+}
+
+
+def _best(run_ticks: Callable[[int], float], nodes: int) -> float:
+    """Best µs per node-tick over ROUNDS; ``run_ticks(n)`` returns the seconds n ticks took."""
+    n = 1
+    while run_ticks(n) < 0.05:
+        n *= 2
+    n = max(1, int(n * 0.2 / max(run_ticks(n), 1e-9)))
+    return min(run_ticks(n) for _ in range(ROUNDS)) / n / nodes * 1e6
+
+
+# -- aiobt --------------------------------------------------------------------------------------
+class Leaf(aiobt.SyncActionNode):
+    def tick(self) -> aiobt.NodeStatus:
+        return aiobt.NodeStatus.SUCCESS
+
+
+def bench_aiobt(xml: str, nodes: int) -> float:
+    factory = aiobt.BehaviorTreeFactory()
+    factory.register_node_type("Leaf", Leaf)
+    tree = factory.create_tree_from_text(xml)
+    tree.root_blackboard().set("n", 0)
+
+    async def main() -> float:
+        async with tree:
+
+            async def ticks(n: int) -> float:
+                tick = tree.tick_exactly_once
+                start = time.perf_counter()
+                for _ in range(n):
+                    await tick()
+                return time.perf_counter() - start
+
+            # _best is sync; drive it with a small adapter that runs each batch in the loop.
+            results: list[float] = []
+            n = 1
+            while (await ticks(n)) < 0.05:
+                n *= 2
+            n = max(1, int(n * 0.2 / max(await ticks(n), 1e-9)))
+            for _ in range(ROUNDS):
+                results.append(await ticks(n))
+            return min(results) / n / nodes * 1e6
+
+    return anyio.run(main)
+
+
+# -- py_trees -----------------------------------------------------------------------------------
+def bench_py_trees(shape: str, nodes: int) -> float | None:
+    try:
+        import py_trees
+    except ImportError:
+        return None
+
+    class PyLeaf(py_trees.behaviour.Behaviour):  # type: ignore[misc]
+        def update(self) -> Any:
+            return py_trees.common.Status.SUCCESS
+
+    def seq(children: list[Any]) -> Any:
+        return py_trees.composites.Sequence("s", memory=False, children=children)
+
+    if shape.startswith("wide"):
+        root = seq([seq([PyLeaf("l") for _ in range(100)]) for _ in range(10)])
+    elif shape == "deep":
+        root = PyLeaf("l")
+        for _ in range(400):
+            root = seq([root])
+    else:
+        root = PyLeaf("l")
+
+    def ticks(n: int) -> float:
+        start = time.perf_counter()
+        for _ in range(n):
+            root.tick_once()
+        return time.perf_counter() - start
+
+    return _best(ticks, nodes)
+
+
+# -- BT.CPP -------------------------------------------------------------------------------------
+def bench_btcpp(xml: str, nodes: int) -> float | None:
+    try:
+        import behaviortreepy as bt
+    except ImportError:
+        return None
+    factory = bt.BehaviorTreeFactory()
+    success = bt.NodeStatus.SUCCESS
+    factory.register_simple_action("Leaf", lambda node: success)
+    tree = factory.create_tree_from_text(xml)
+
+    def ticks(n: int) -> float:
+        tick = tree.tick_exactly_once
+        start = time.perf_counter()
+        for _ in range(n):
+            tick()
+        return time.perf_counter() - start
+
+    return _best(ticks, nodes)
+
+
+def _fmt(value: float | None) -> str:
+    return "     n/a" if value is None else f"{value:8.3f}"
+
+
+def _ratio(a: float, b: float | None) -> str:
+    return "   n/a" if b is None else f"{a / b:6.2f}"
+
+
+def main() -> None:
+    print("µs per node-tick (lower is better); ratio = aiobt / peer")
+    print(f"{'tree':<10} {'aiobt':>8} {'py_trees':>8} {'BT.CPP':>8} {'/py_trees':>9} {'/BT.CPP':>7}")
+    for shape, (xml, nodes) in TREES.items():
+        ours = bench_aiobt(xml, nodes)
+        pyt = None if shape.endswith("+pre") else bench_py_trees(shape, nodes)
+        cpp = bench_btcpp(xml, nodes)
+        print(
+            f"{shape:<10} {_fmt(ours)} {_fmt(pyt)} {_fmt(cpp)} {_ratio(ours, pyt):>9} "
+            f"{_ratio(ours, cpp):>7}"
+        )
+
+
+if __name__ == "__main__":
+    main()
