@@ -51,6 +51,9 @@ class TreeContext:
         #: Work left by halts, in order: a halted task to await, or an _onHalted to run.
         self.pending: deque[PendingTask | Callable[[], None]] = deque()
         self._settling = False
+        #: An error raised outside any tick (a timer callback, a halt it caused); the next
+        #: tick raises it, so it is never lost.
+        self.background_error: Exception | None = None
         self.timers = TimerQueue(self)
 
     # -- wake-up ------------------------------------------------------------------------------
@@ -95,7 +98,22 @@ class TreeContext:
     async def after_timers(self) -> None:
         """Called by the timer task after callbacks ran: finish the halts they caused."""
         if self.pending:
-            await self.settle()
+            try:
+                await self.settle()
+            except Exception as exc:
+                self.fail(exc)
+
+    def fail(self, exc: Exception) -> None:
+        """Keep an error raised outside a tick for the next tick to raise; wake the tree."""
+        if self.background_error is None:
+            self.background_error = exc
+        self.emit_wake_up()
+
+    def raise_background_error(self) -> None:
+        error = self.background_error
+        if error is not None:
+            self.background_error = None
+            raise error
 
     # -- halts --------------------------------------------------------------------------------
     def defer(self, callback: Callable[[], None]) -> None:

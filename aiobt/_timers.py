@@ -88,7 +88,10 @@ class TimerQueue:
                     callback = heapq.heappop(heap).callback
                     if callback is not None:
                         fired = True
-                        callback()
+                        try:
+                            callback()
+                        except Exception as exc:  # the tree raises it at its next tick
+                            self._context.fail(exc)
                 if fired:
                     await self._context.after_timers()
         finally:

@@ -155,6 +155,7 @@ class Tree:
         try:
             if context.pending:
                 await context.settle()
+            context.raise_background_error()
             while True:
                 status = root.execute_tick()
                 if context.pending:
@@ -173,6 +174,7 @@ class Tree:
                     root.reset_status()
                 if status is IDLE:
                     continue
+                context.raise_background_error()
                 if mode is not _Mode.WHILE_RUNNING or status is not RUNNING:
                     return status
                 if sleep is not None and sleep <= 0:

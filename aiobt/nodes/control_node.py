@@ -23,6 +23,7 @@ class ControlNode(TreeNode):
     """
 
     node_type: ClassVar[NodeType] = NodeType.CONTROL
+    _idle_when_skipped: ClassVar[bool] = True
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
@@ -34,12 +35,6 @@ class ControlNode(TreeNode):
     def iter_children(self) -> Iterator[TreeNode]:
         return iter(self.children)
 
-    def execute_tick(self) -> NodeStatus:
-        result = TreeNode.execute_tick(self)
-        if result is SKIPPED and self.status is not IDLE:
-            self.reset_status()
-        return result
-
     def halt(self) -> None:
         self.reset_children()
         self.reset_status()
@@ -47,9 +42,11 @@ class ControlNode(TreeNode):
     def reset_children(self) -> None:
         """Halt every RUNNING child (running its ``_onHalted``), then reset every child."""
         for child in self.children:
-            if child.status is RUNNING:
-                child.halt_node()
-            child.reset_status()
+            status = child.status
+            if status is not IDLE:
+                if status is RUNNING:
+                    child.halt_node()
+                child.reset_status()
 
     def halt_child(self, index: int) -> None:
         """Halt child ``index`` if RUNNING, then reset it."""

@@ -26,6 +26,7 @@ class DecoratorNode(TreeNode):
     """
 
     node_type: ClassVar[NodeType] = NodeType.DECORATOR
+    _idle_when_skipped: ClassVar[bool] = True
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
@@ -53,8 +54,6 @@ class DecoratorNode(TreeNode):
             child_status = child.status
             if child_status is SUCCESS or child_status is FAILURE:
                 child.reset_status()
-        if result is SKIPPED and self.status is not IDLE:
-            self.reset_status()
         return result
 
     def halt(self) -> None:

@@ -124,6 +124,9 @@ class TreeNode:
 
     node_type: ClassVar[NodeType] = NodeType.UNDEFINED
     ports: ClassVar[PortsList] = ()
+    #: Controls and decorators that return SKIPPED end IDLE (a deliberate difference from
+    #: BT.CPP, where they stay RUNNING): their pre-conditions are evaluated again next time.
+    _idle_when_skipped: ClassVar[bool] = False
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         self.name = name
@@ -180,8 +183,18 @@ class TreeNode:
             raise
         except Exception as exc:
             raise self._wrap(exc) from exc
-        if result is not SKIPPED and result is not self.status:
-            self.set_status(result)
+        prev = self.status
+        if result is not prev:
+            if result is SKIPPED:
+                if self._idle_when_skipped and prev is not IDLE:
+                    self.reset_status()
+            elif result is IDLE:
+                self.set_status(result)  # raises the LogicError
+            else:
+                # set_status inlined: this is the hottest line of the runtime.
+                self.status = result
+                if self._observers:
+                    self._notify(prev, result)
         return result
 
     def _wrap(self, exc: Exception) -> NodeExecutionError:
@@ -208,7 +221,10 @@ class TreeNode:
                 self._run_script(conditions.on_failure)
             if conditions.post is not None:
                 self._run_script(conditions.post)
-        if result is not SKIPPED and result is not self.status:
+        if result is SKIPPED:
+            if self._idle_when_skipped and self.status is not IDLE:
+                self.reset_status()
+        elif result is not self.status:
             self.set_status(result)
         return result
 

@@ -8,10 +8,11 @@ iterative, so a 5,000-deep chain of decorators builds without a RecursionError.
 
 from __future__ import annotations
 
-__all__ = ("CONDITION_ATTRIBUTES", "build_tree", "check_document")
+__all__ = ("CONDITION_ATTRIBUTES", "MAX_TREE_DEPTH", "build_tree", "check_document")
 
 import difflib
 import re
+import sys
 import itertools
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -46,6 +47,12 @@ CONDITION_ATTRIBUTES: Final = {
     "_onHalted": "on_halted",
 }
 _AUTOREMAP: Final = "_autoremap"
+#: The deepest tree (levels, SubTrees included) the builder accepts.
+MAX_TREE_DEPTH: Final = 5000
+#: Python frames one level of a tick or halt takes (execute_tick, tick, halt_node...), and the
+#: headroom left for the caller's own frames and the nodes' code.
+_FRAMES_PER_LEVEL: Final = 4
+_FRAME_MARGIN: Final = 500
 _INTEGER: Final = re.compile(r"-?[0-9]+")
 _REAL: Final = re.compile(r"-?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
 _TRUE_WORDS: Final = {"true": True, "True": True, "TRUE": True, "1": True,
@@ -119,6 +126,7 @@ class _Frame:
     info: SubtreeInfo
     prefix: str
     chain: tuple[str, ...]
+    depth: int = 1
 
 
 class _Builder:
@@ -136,15 +144,17 @@ class _Builder:
         main = SubtreeInfo(tree_id, "", self.blackboard)
         self.subtrees.append(main)
         root: TreeNode | None = None
+        deepest = 0
         stack = [_Frame(definition.root, None, main, "", (tree_id,))]
         while stack:
             frame = stack.pop()
+            deepest = max(deepest, frame.depth)
             if frame.element.is_subtree:
                 node, children = self._subtree(frame)
             else:
                 node = self._node(frame)
                 children = [
-                    _Frame(child, node, frame.info, frame.prefix, frame.chain)
+                    _Frame(child, node, frame.info, frame.prefix, frame.chain, frame.depth + 1)
                     for child in frame.element.children
                 ]
             frame.info.nodes.append(node)
@@ -154,6 +164,7 @@ class _Builder:
                 _attach(frame.parent, node)
             stack.extend(reversed(children))
         assert root is not None
+        _ensure_recursion_limit(deepest)
         return Tree(root, self.context, self.subtrees)
 
     def _definition(self, tree_id: str, element: NodeElement | None) -> TreeDefinition:
@@ -375,7 +386,9 @@ class _Builder:
         self._install(node, "SubTree", conditions)
         info = SubtreeInfo(subtree_id, path, child_bb)
         self.subtrees.append(info)
-        child = _Frame(definition.root, node, info, path + "/", (*frame.chain, subtree_id))
+        child = _Frame(
+            definition.root, node, info, path + "/", (*frame.chain, subtree_id), frame.depth + 1
+        )
         return node, [child]
 
     def _subtree_ports(self, subtree_id: str) -> dict[str, Any]:
@@ -401,6 +414,23 @@ def _subtree_literal(text: str) -> object:
     if _REAL.fullmatch(text):
         return float(text)
     return text
+
+
+def _ensure_recursion_limit(depth: int) -> None:
+    """Ticks and halts recurse through the tree (a few frames per level), as in BT.CPP.
+
+    Raise Python's recursion limit when a deep tree needs it, so that such a tree runs
+    instead of failing with a RecursionError mid-tick; refuse trees deeper than
+    ``MAX_TREE_DEPTH`` at creation time with a clear limit.
+    """
+    if depth > MAX_TREE_DEPTH:
+        raise LogicError(
+            f"the tree is {depth} levels deep (SubTrees included); aiobt supports at most "
+            f"{MAX_TREE_DEPTH} levels"
+        )
+    needed = depth * _FRAMES_PER_LEVEL + _FRAME_MARGIN
+    if sys.getrecursionlimit() < needed:
+        sys.setrecursionlimit(needed)
 
 
 def _attach(parent: TreeNode, child: TreeNode) -> None:

@@ -67,8 +67,9 @@ _MAIN_TREE_ATTR: Final = "main_tree_to_execute"
 _SUPPORTED_FORMAT: Final = "4"
 _XML_NAMESPACE: Final = "http://www.w3.org/XML/1998/namespace"
 
-#: What libxml2 allows without ``huge_tree`` (which aiobt never sets): 256 nested elements.
-_PARSER_DEPTH_LIMIT: Final = 256
+#: What libxml2 allows with ``huge_tree`` (set so that our own, lower ``max_depth`` decides;
+#: the other limits ``huge_tree`` lifts are covered by ``max_bytes`` and the refused DTDs).
+_PARSER_DEPTH_LIMIT: Final = 2048
 
 _PORT_DIRECTIONS: Final[dict[str, PortDirection]] = {
     "input_port": "input",
@@ -124,9 +125,9 @@ class ReaderLimits:
         max_bytes: the size bound of each document (the top one and every included file),
             checked before parsing.
         max_depth: how deep node elements may nest, counted as BT.CPP does: the child of
-            ``<BehaviorTree>`` is at depth 1. The XML parser itself refuses more than 256
-            nested elements (``<root>`` and ``<BehaviorTree>`` included), so values above 254
-            change nothing.
+            ``<BehaviorTree>`` is at depth 1. BT.CPP 4.10 refuses more than 256; aiobt
+            allows 1,000 by default (its tick is safe at that depth). The XML parser itself
+            refuses more than 2,048 nested elements, so values above 2,046 change nothing.
         max_elements: the number of XML elements in the whole read, includes counted.
         max_include_depth: how deeply ``<include>`` may nest below the top document.
         allow_absolute_includes: accept ``<include path="/abs/file.xml">``. The target must
@@ -138,7 +139,7 @@ class ReaderLimits:
     """
 
     max_bytes: int = 16 * 1024 * 1024
-    max_depth: int = 256
+    max_depth: int = 1000
     max_elements: int = 1_000_000
     max_include_depth: int = 32
     allow_absolute_includes: bool = False
@@ -475,7 +476,7 @@ class _Reader:
             no_network=True,
             load_dtd=False,
             dtd_validation=False,
-            huge_tree=False,
+            huge_tree=True,
             remove_comments=True,
             remove_pis=True,
         )

@@ -817,7 +817,7 @@ class TestHardening:
     def test_default_limits(self) -> None:
         expected = ReaderLimits(
             max_bytes=16 * 1024 * 1024,
-            max_depth=256,
+            max_depth=1000,
             max_elements=1_000_000,
             max_include_depth=32,
             allow_absolute_includes=False,
@@ -848,7 +848,7 @@ class TestHardening:
         assert info.value.line == 7
 
     def test_deepest_tree_the_parser_allows_needs_no_recursion(self) -> None:
-        depth = 254  # + <root> + <BehaviorTree> = libxml2's 256 nested elements
+        depth = 1000  # the default limit
         xml = main("<Inverter>" * (depth - 1) + "<A/>" + "</Inverter>" * (depth - 1))
         with recursion_limit(60):
             doc = read_text(xml)
@@ -856,10 +856,15 @@ class TestHardening:
         assert len(deepest) == depth
         assert deepest[-1].tag == "A"
 
-    def test_one_level_deeper_is_the_parser_limit(self) -> None:
-        xml = main("<Inverter>" * 254 + "<A/>" + "</Inverter>" * 254)
-        with raises_xml("Maximum XML nesting depth exceeded (limit: 256 nested XML elements"):
+    def test_one_level_deeper_than_the_default_limit_is_refused(self) -> None:
+        xml = main("<Inverter>" * 1000 + "<A/>" + "</Inverter>" * 1000)
+        with raises_xml("Maximum XML nesting depth exceeded (limit: 1000)"):
             read_text(xml)
+
+    def test_beyond_the_parser_limit_is_refused_clearly(self) -> None:
+        xml = main("<Inverter>" * 2100 + "<A/>" + "</Inverter>" * 2100)
+        with raises_xml("Maximum XML nesting depth exceeded (limit: 2048 nested XML elements"):
+            read_text(xml, limits=ReaderLimits(max_depth=5000))
 
     def test_100000_children_load_quickly(self) -> None:
         xml = main("<Sequence>\n" + '<AlwaysSuccess name="a"/>\n' * 100_000 + "</Sequence>")
