@@ -14,13 +14,14 @@ script returns SUCCESS. Halts and restarts do not rewind a script.
 
 Steps, the same for both engines: ``"tick"`` (tick_exactly_once), ``"once"`` (tick_once),
 ``"halt"`` (halt_tree), ``"set KEY=VALUE"`` (a root blackboard entry: ``true``/``false``,
-an integer, else a string), ``"script NAME=LETTERS"`` (a new script for a leaf, from its
-start).
+an integer, ``'quoted'`` or any other text for a string), ``"script NAME=LETTERS"`` (a new
+script for a leaf, from its start).
 
 A table row is ``(step, result, log, states)``: ``result`` is the status name a tick returns
 (``""`` for the other steps, ``"!text"`` for an error whose message contains ``text``),
 ``log`` the leaf calls of that step in order (space separated), ``states`` the status letter
-of every node whose name starts with a lower-case letter after the step (``"a:R b:I"``).
+of every node whose name starts with a lower-case letter after the step (``"a:R b:I"``;
+``"*"``: not checked).
 """
 
 from __future__ import annotations
@@ -157,6 +158,8 @@ def make_factory(script: Script) -> aiobt.BehaviorTreeFactory:
 
 
 def _value(text: str) -> bool | int | str:
+    if len(text) >= 2 and text[0] == text[-1] == "'":
+        return text[1:-1]
     if text in ("true", "false"):
         return text == "true"
     try:
@@ -218,7 +221,8 @@ async def check_rows(
                 return
             assert await _step(tree, script, step) == result, where
             assert script.take_log() == log, where
-            assert _states(tree) == states, where
+            if states != "*":
+                assert _states(tree) == states, where
 
 
 async def run_aiobt(
