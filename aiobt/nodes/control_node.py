@@ -30,6 +30,8 @@ class ControlNode(TreeNode):
         self.children: list[TreeNode] = []
 
     def add_child(self, child: TreeNode) -> None:
+        child._parent = self
+        child._child_index = len(self.children)
         self.children.append(child)
 
     def iter_children(self) -> Iterator[TreeNode]:

@@ -171,13 +171,20 @@ class CoroActionNode(ActionNodeBase):
                 coro.close()
                 raise
             self._run = run
+            self._quiet = self._may_be_quiet()
             return RUNNING
         if not run.done:
+            self._quiet = self._may_be_quiet()
             return RUNNING
         self._run = None
         if run.error is not None:
             raise run.error
         return run.result
+
+    def _may_be_quiet(self) -> bool:
+        # A `_while` is evaluated on every tick, so such a node must always be ticked.
+        conditions = self._conditions
+        return conditions is None or conditions.while_ is None
 
     def _finish_now(self, coro: Coroutine[Any, Any, object]) -> NodeStatus:
         try:
@@ -214,10 +221,13 @@ class CoroActionNode(ActionNodeBase):
             run.done = True
             run.finished.set()
             context = self._context
-            if context is not None and self._run is run:
-                context.emit_wake_up()
+            if self._run is run:
+                self._wake()
+                if context is not None:
+                    context.emit_wake_up()
 
     def halt(self) -> None:
+        self._quiet = False
         run = self._run
         if run is not None:
             self._run = None

@@ -42,6 +42,7 @@ class DecoratorNode(TreeNode):
     def set_child(self, child: TreeNode) -> None:
         if self._child is not None:
             raise LogicError(f"the decorator '{self.full_path}' already has a child")
+        child._parent = self
         self._child = child
 
     def iter_children(self) -> Iterator[TreeNode]:

@@ -138,6 +138,13 @@ class TreeNode:
         self._conditions: Conditions | None = None
         self._observers: list[StatusCallback] = _NO_OBSERVERS
         self._context: TreeContext | None = None
+        self._parent: TreeNode | None = None
+        #: This node's index among its parent's children.
+        self._child_index = 0
+        #: Invariant: True only while RUNNING and waiting on a task or a timer, when ticking
+        #: the node again would change nothing until ``_wake()`` is called. Parents with many
+        #: children (Parallel) skip quiet children, so a tick costs what changed.
+        self._quiet = False
         self._port_info: dict[str, PortInfo] = {p.name: p for p in self.provided_ports()}
         #: port name -> a converted literal or a blackboard key, resolved once.
         self._inputs: dict[str, _Literal | str] = {}
@@ -304,6 +311,21 @@ class TreeNode:
         timestamp = time.time()
         for callback in tuple(self._observers):
             callback(timestamp, self, prev, status)
+
+    def _wake(self) -> None:
+        """Something this quiet node waits for happened: make it and its quiet ancestors
+        tickable again, telling each parent which child woke."""
+        node: TreeNode | None = self
+        while node is not None and node._quiet:
+            node._quiet = False
+            parent = node._parent
+            if parent is not None:
+                parent._child_woke(node._child_index)
+            node = parent
+
+    def _child_woke(self, index: int) -> None:
+        """Called when child ``index`` stopped being quiet. Parents that skip quiet children
+        record it here."""
 
     def emit_wake_up(self) -> None:
         """Ask the tree to tick again right away (no-op before the tree exists)."""
