@@ -86,7 +86,13 @@ class ReactiveSequence(ControlNode):
                 child.reset_status()
             else:
                 raise LogicError(f"[{self.name}]: A children should not return IDLE")
-        self.reset_children()
+        # reset_children(), inlined: this is the hot path of every completed run.
+        for child in children:
+            child_status = child.status
+            if child_status is not IDLE:
+                if child_status is RUNNING:
+                    child.halt_node()
+                child.reset_status()
         return SKIPPED if all_skipped else SUCCESS
 
     def _on_running(self, running: object) -> NodeStatus:

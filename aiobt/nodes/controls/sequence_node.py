@@ -69,19 +69,54 @@ class SequenceNode(ControlNode):
             if status is IDLE:
                 self._skipped = 0
             self.set_status(RUNNING)
+        if self.asynch:
+            return self._tick_yielding()
         children = self.children
         count = len(children)
         index = self._index
-        asynch = self.asynch
-        prev = IDLE
+        while index < count:
+            result = children[index].execute_tick()
+            if result is SUCCESS:
+                index += 1
+            elif result is RUNNING:
+                self._index = index
+                return RUNNING
+            elif result is FAILURE:
+                self._index = 0
+                self.reset_children()
+                return FAILURE
+            elif result is SKIPPED:
+                index += 1
+                self._skipped += 1
+            else:
+                self._index = index
+                raise LogicError(f"[{self.name}]: A children should not return IDLE")
+        all_skipped = self._skipped == count
+        self._index = 0
+        self._skipped = 0
+        # reset_children(), inlined: the hot path of a Sequence that succeeds.
+        for child in children:
+            child_status = child.status
+            if child_status is not IDLE:
+                if child_status is RUNNING:
+                    child.halt_node()
+                child.reset_status()
+        return SKIPPED if all_skipped else SUCCESS
+
+    def _tick_yielding(self) -> NodeStatus:
+        """The loop of ``AsyncSequence``: the same, plus the yield after a child that went
+        from IDLE to SUCCESS in this tick."""
+        children = self.children
+        count = len(children)
+        index = self._index
+        can_wake = self._context is not None
         while index < count:
             child = children[index]
-            if asynch:
-                prev = child.status
+            prev = child.status
             result = child.execute_tick()
             if result is SUCCESS:
                 index += 1
-                if asynch and prev is IDLE and index < count and self._context is not None:
+                if prev is IDLE and index < count and can_wake:
                     self._index = index
                     self.emit_wake_up()
                     return RUNNING
