@@ -104,9 +104,7 @@ def _adapt_int(number: int, like: object) -> object:
         raise ValueError("Implicit casting to bool is not allowed")
     if issubclass(target, IntEnum):
         return target(number)
-    if INT64_MIN <= number <= INT64_MAX:
-        return int(number)
-    raise ValueError("Value outside the int64 range")
+    return int(number)
 
 
 def _float_to_int(value: float) -> int:
@@ -141,6 +139,8 @@ def copy_into(value: object, current: object) -> object:
                 return value
             return float(value) if isinstance(value, float) else _int_to_float(value)
         number = value if isinstance(value, int) else _float_to_int(value)
+        if not INT64_MIN <= number <= INT64_MAX:
+            raise ValueError("Value outside the int64 range")
         return number if type(number) is type(current) else _adapt_int(number, current)
     if isinstance(current, str) and isinstance(value, str):
         return value

@@ -22,6 +22,7 @@ from __future__ import annotations
 __all__ = ("INLINE_LIMIT", "compile_program")
 
 import ast
+import gc
 import itertools
 import linecache
 from collections.abc import Callable, Iterator
@@ -108,6 +109,7 @@ _HELPERS: Final[dict[str, object]] = {
     "float": float,
     "int": int,
     "str": str,
+    "bool": bool,
     "_int": int,
     "_EMPTY": EMPTY,
     "_ZeroDivisionError": ZeroDivisionError,
@@ -201,12 +203,23 @@ def _not(value: ast.expr) -> ast.expr:
 def _locate(nodes: list[ast.stmt], line: int) -> None:
     """Put every node without a location on ``line`` (iteratively: the tree may be deep)."""
     stack: list[ast.AST] = list(nodes)
+    pop = stack.pop
+    push = stack.append
     while stack:
-        node = stack.pop()
-        if "lineno" in node._attributes and not hasattr(node, "lineno"):
+        node = pop()
+        if "lineno" in node._attributes:
+            if hasattr(node, "lineno"):
+                continue  # located already, with everything below it
             node.lineno = node.end_lineno = line  # type: ignore[attr-defined]
             node.col_offset = node.end_col_offset = 0  # type: ignore[attr-defined]
-        stack.extend(ast.iter_child_nodes(node))
+        for field in node._fields:
+            value = getattr(node, field, None)
+            if isinstance(value, list):
+                for item in value:
+                    if isinstance(item, ast.AST):
+                        push(item)
+            elif isinstance(value, ast.AST):
+                push(value)
 
 
 _NUMERIC: Final = (_FLOAT, _BOOL, _INT)
@@ -901,14 +914,21 @@ def compile_program(program: Program) -> Callable[..., Any]:
         ScriptSyntaxError: the script is too large or complex for Python to compile.
     """
     size = sum(1 for statement in program.statements for _ in iter_nodes(statement))
-    module = _Compiler(program, inline=size <= INLINE_LIMIT).compile()
     filename = f"<aiobt script #{next(_filenames)}>"
+    # Large scripts build hundreds of thousands of AST nodes: the cyclic GC would rescan them
+    # over and over while they are built, for nothing (they hold no cycles).
+    collecting = gc.isenabled()
+    gc.disable()
     try:
+        module = _Compiler(program, inline=size <= INLINE_LIMIT).compile()
         code = compile(module, filename, "exec", dont_inherit=True)
     except (RecursionError, SyntaxError, MemoryError, ValueError) as exc:
         raise ScriptSyntaxError(
             f"Script too complex to compile ({type(exc).__name__}: {exc})", program.source, 0
         ) from None
+    finally:
+        if collecting:
+            gc.enable()
     namespace: dict[str, Any] = {"__builtins__": {}, **_HELPERS}
     exec(code, namespace)  # the code object built from our AST, never from user text
     function = namespace[_FUNCTION_NAME]
