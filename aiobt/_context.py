@@ -7,6 +7,7 @@ from __future__ import annotations
 
 __all__ = ("PendingTask", "TreeContext")
 
+import asyncio
 from collections import deque
 from collections.abc import Awaitable, Callable, Mapping
 from typing import TYPE_CHECKING, Any
@@ -33,7 +34,19 @@ class PendingTask:
         self.done = False
         #: An exception the task raised (during its cleanup, when it was halted).
         self.error: Exception | None = None
-        self.finished = anyio.Event()
+        #: Created only when someone waits for the end (halted tasks): most tasks never need it.
+        self.finished: anyio.Event | None = None
+
+    def mark_done(self) -> None:
+        self.done = True
+        if self.finished is not None:
+            self.finished.set()
+
+    async def wait(self) -> None:
+        if not self.done:
+            if self.finished is None:
+                self.finished = anyio.Event()
+            await self.finished.wait()
 
 
 class TreeContext:
@@ -45,6 +58,10 @@ class TreeContext:
         #: Invariant: the same list object for the tree's whole life; nodes hold a reference.
         self.observers: list[StatusCallback] = []
         self.task_group: anyio.abc.TaskGroup | None = None
+        #: The running asyncio loop when the tree runs on asyncio: coroutine actions then run
+        #: as plain asyncio tasks (a third of the cost of a task-group task), tracked here.
+        self.loop: asyncio.AbstractEventLoop | None = None
+        self.native_tasks: set[asyncio.Task[Any]] = set()
         #: Set by emit_wake_up(); cleared by whoever consumes the wake-up.
         self.wake_flag = False
         self._wake_event: anyio.Event | None = None
@@ -157,7 +174,7 @@ class TreeContext:
     async def _await_task(self, item: PendingTask) -> None:
         if not item.done:
             with anyio.move_on_after(self.halt_timeout):
-                await item.finished.wait()
+                await item.wait()
         node = item.node
         if item.error is not None:
             raise self.wrap_halt_error(node, item.error)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 __all__ = ("SubtreeInfo", "Tree")
 
+import asyncio
 import enum
 import math
 from collections.abc import Callable, Iterator
@@ -31,6 +32,15 @@ FAILURE = NodeStatus.FAILURE
 #: Re-ticks in a row (wake-ups inside ``tick_once``) between two yields to the event loop,
 #: so that a tree that keeps asking for more ticks can still be cancelled.
 _RETICKS_PER_CHECKPOINT = 64
+
+
+def _running_asyncio_loop() -> asyncio.AbstractEventLoop | None:
+    """The asyncio loop when this code runs in an asyncio task (not under trio)."""
+    try:
+        loop = asyncio.get_running_loop()
+    except RuntimeError:
+        return None
+    return loop if asyncio.current_task() is not None else None
 
 
 class _Mode(enum.Enum):
@@ -74,6 +84,7 @@ class Tree:
         await group.__aenter__()
         self._group_cm = group
         self._context.task_group = group
+        self._context.loop = _running_asyncio_loop()
         return self
 
     async def __aexit__(
@@ -92,6 +103,8 @@ class Tree:
             halt_error = error
         finally:
             # Whatever is left (the timer task, tasks of nodes already reaped) ends here.
+            await self._reap_native_tasks()
+            self._context.loop = None
             group.cancel_scope.cancel()
             self._context.task_group = None
             self._context.timers.reset()
@@ -108,6 +121,17 @@ class Tree:
         if halt_error is not None and exc is None:
             raise halt_error
         return None
+
+    async def _reap_native_tasks(self) -> None:
+        """Cancel and await asyncio tasks still alive (none, unless a halt timed out)."""
+        tasks = self._context.native_tasks
+        if not tasks:
+            return
+        with anyio.CancelScope(shield=True):
+            for task in list(tasks):
+                task.cancel()
+            with anyio.move_on_after(self._context.halt_timeout):
+                await asyncio.wait(list(tasks))
 
     @property
     def in_scope(self) -> bool:

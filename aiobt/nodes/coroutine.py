@@ -8,6 +8,7 @@ from __future__ import annotations
 
 __all__ = ("CoroActionNode", "StatefulActionNode", "may_suspend")
 
+import asyncio
 import dis
 import functools
 import types
@@ -16,7 +17,7 @@ from typing import Any
 
 import anyio
 
-from .._context import PendingTask
+from .._context import PendingTask, TreeContext
 from ..errors import LogicError
 from ..status import NodeStatus
 from .leaf import ActionNodeBase, to_status
@@ -107,14 +108,24 @@ def may_suspend(function: Callable[..., Any]) -> bool:
 
 
 class _Run(PendingTask):
-    """One execution of a coroutine action."""
+    """One execution of a coroutine action: an asyncio task, or a task-group task in its own
+    cancel scope on other backends."""
 
-    __slots__ = ("result", "scope")
+    __slots__ = ("halted", "result", "scope", "task")
 
     def __init__(self, node: CoroActionNode) -> None:
         super().__init__(node)
-        self.scope = anyio.CancelScope()
         self.result: NodeStatus = FAILURE
+        self.halted = False
+        self.task: asyncio.Task[object] | None = None
+        self.scope: anyio.CancelScope | None = None
+
+    def cancel(self) -> None:
+        self.halted = True
+        if self.task is not None:
+            self.task.cancel()
+        elif self.scope is not None:
+            self.scope.cancel()
 
 
 CoroFunction = Callable[[Any], Coroutine[Any, Any, object]]
@@ -166,7 +177,7 @@ class CoroActionNode(ActionNodeBase):
                 raise LogicError(f"coroutine action '{self.full_path}' is not part of a tree")
             run = _Run(self)
             try:
-                context.spawn(self._drive, run, coro)
+                self._start(context, run, coro)
             except BaseException:
                 coro.close()
                 raise
@@ -206,25 +217,59 @@ class CoroActionNode(ActionNodeBase):
             )
         return status
 
+    def _start(
+        self, context: TreeContext, run: _Run, coro: Coroutine[Any, Any, object]
+    ) -> None:
+        loop = context.loop
+        if loop is not None:
+            # asyncio: the coroutine is the task; its end is seen in a done callback.
+            task = loop.create_task(coro)
+            run.task = task
+            context.native_tasks.add(task)
+            task.add_done_callback(lambda done: self._task_done(run, done))
+        else:
+            run.scope = anyio.CancelScope()
+            context.spawn(self._drive, run, coro)
+
+    def _task_done(self, run: _Run, task: asyncio.Task[object]) -> None:
+        context = self._context
+        if context is not None:
+            context.native_tasks.discard(task)
+        if not task.cancelled():  # a cancelled task was halted: nothing to report
+            error = task.exception()
+            if isinstance(error, Exception):
+                run.error = error
+            elif error is None:
+                try:
+                    run.result = self._result(task.result())
+                except Exception as exc:
+                    run.error = exc
+        self._finished(run)
+
     async def _drive(self, run: _Run, coro: Coroutine[Any, Any, object]) -> None:
+        """The task of a run on backends other than asyncio."""
+        scope = run.scope
+        assert scope is not None
         try:
-            if run.scope.cancel_called:  # halted before the task even started
+            if scope.cancel_called:  # halted before the task even started
                 coro.close()
                 return
-            with run.scope:
+            with scope:
                 try:
                     value = await coro
                     run.result = self._result(value)
                 except Exception as exc:
                     run.error = exc
         finally:
-            run.done = True
-            run.finished.set()
+            self._finished(run)
+
+    def _finished(self, run: _Run) -> None:
+        run.mark_done()
+        if self._run is run:
+            self._wake()
             context = self._context
-            if self._run is run:
-                self._wake()
-                if context is not None:
-                    context.emit_wake_up()
+            if context is not None:
+                context.emit_wake_up()
 
     def halt(self) -> None:
         self._quiet = False
@@ -232,7 +277,7 @@ class CoroActionNode(ActionNodeBase):
         if run is not None:
             self._run = None
             if not run.done:
-                run.scope.cancel()
+                run.cancel()
                 context = self._context
                 if context is not None:
                     context.pending.append(run)
