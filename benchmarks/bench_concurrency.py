@@ -172,12 +172,13 @@ def aiobt_idle_timeouts(n: int = 1000, seconds: float = 1.0) -> float:
     )
 
     async def main() -> float:
-        async with tree:
-            await tree.tick_exactly_once()
+        async with anyio.create_task_group() as group:
+            group.start_soon(tree.tick_while_running, None)
+            await anyio.sleep(0.2)  # the tick ran, the 1,000 tasks reached their first await
             with Measure() as m:
-                with anyio.move_on_after(seconds):
-                    await tree.tick_while_running(sleep=None)
-            return m.cpu
+                await anyio.sleep(seconds)  # only the tree (and this sleep) could use CPU now
+            group.cancel_scope.cancel()
+        return m.cpu
 
     return anyio.run(main)
 
