@@ -92,7 +92,7 @@ class ParallelAllNode(ControlNode):
         completed = self._completed
         skipped = 0
         # Every tick visits every child, waiting ones included: see ParallelNode.tick for
-        # where a "quiescent" mechanism would make this cost proportional to what changed.
+        # where the "quiet" mechanism would make this cost proportional to what changed.
         for index in range(count):
             if index in completed:
                 continue

@@ -119,11 +119,12 @@ class ParallelNode(ControlNode):
             self.set_status(RUNNING)
         completed = self._completed
         skipped = 0
-        # Every tick visits every child, waiting ones included: the cost grows with the
-        # number of children. A node-level "quiescent" mechanism (a RUNNING child that will
-        # not change before its task or timer wakes the tree) would let this loop visit only
-        # the children that can have changed; the threshold checks below only depend on the
-        # counts, so they stay as they are.
+        # Every tick visits every child, waiting ones included, so the cost grows with the
+        # number of children. Where the "quiet" mechanism goes: a RUNNING child with
+        # ``_quiet`` set cannot change before ``_wake()``, which reports it through
+        # ``_child_woke(index)``; keeping the indices of the non-quiet, non-completed children
+        # would let this loop visit only those. The threshold checks depend only on the
+        # counts (and on the position, for the early exit), so they stay as they are.
         for index in range(count):
             if index not in completed:
                 result = children[index].execute_tick()

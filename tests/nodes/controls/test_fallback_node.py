@@ -9,10 +9,6 @@ from aiobt.nodes.controls import AsyncFallbackNode, FallbackNode
 
 from ._helpers import Case, Row, assert_matches_oracle, check_rows, oracle_params, params
 
-# Applied at collection time, so that anyio parametrizes the backend without dropping the
-# tests' own parameters (see tests/conftest.py).
-pytestmark = pytest.mark.anyio
-
 FALLBACK_CASES: dict[str, Case] = {
     "failure-ticks-next-child-in-same-tick-then-resets": (
         '<Fallback name="fb"><Cond name="a"/><Cond name="b"/></Fallback>',

@@ -17,10 +17,6 @@ from ._helpers import (
     run_oracle,
 )
 
-# Applied at collection time, so that anyio parametrizes the backend without dropping the
-# tests' own parameters (see tests/conftest.py).
-pytestmark = pytest.mark.anyio
-
 
 def ite(children: str) -> str:
     return f'<IfThenElse name="ite">{children}</IfThenElse>'

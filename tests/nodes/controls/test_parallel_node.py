@@ -10,10 +10,6 @@ from aiobt.nodes.controls.parallel_node import resolve_threshold
 
 from ._helpers import Case, Row, assert_matches_oracle, check_rows, oracle_params, params
 
-# Applied at collection time, so that anyio parametrizes the backend without dropping the
-# tests' own parameters (see tests/conftest.py).
-pytestmark = pytest.mark.anyio
-
 
 def par(attributes: str, children: str) -> str:
     return f'<Parallel name="par" {attributes}>{children}</Parallel>'

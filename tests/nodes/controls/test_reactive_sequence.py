@@ -11,10 +11,6 @@ from aiobt.nodes.controls import ReactiveFallback, ReactiveSequence
 
 from ._helpers import Case, Row, assert_matches_oracle, check_rows, oracle_params, params
 
-# Applied at collection time, so that anyio parametrizes the backend without dropping the
-# tests' own parameters (see tests/conftest.py).
-pytestmark = pytest.mark.anyio
-
 CASES: dict[str, Case] = {
     "success-ticks-every-child-then-resets": (
         '<ReactiveSequence name="rs"><Sync name="a"/><Sync name="b"/></ReactiveSequence>',

@@ -11,10 +11,6 @@ from aiobt.nodes.tree_node import NodeConfig
 
 from ._helpers import Case, Row, assert_matches_oracle, check_rows, oracle_params, params
 
-# Applied at collection time, so that anyio parametrizes the backend without dropping the
-# tests' own parameters (see tests/conftest.py).
-pytestmark = pytest.mark.anyio
-
 SEQUENCE_CASES: dict[str, Case] = {
     "success-ticks-next-child-in-same-tick-then-resets": (
         '<Sequence name="seq"><Sync name="a"/><Sync name="b"/></Sequence>',

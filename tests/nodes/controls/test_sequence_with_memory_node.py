@@ -19,10 +19,6 @@ from ._helpers import (
     wrap,
 )
 
-# Applied at collection time, so that anyio parametrizes the backend without dropping the
-# tests' own parameters (see tests/conftest.py).
-pytestmark = pytest.mark.anyio
-
 CASES: dict[str, Case] = {
     "yields-after-each-synchronous-success": (
         '<SequenceWithMemory name="swm"><Sync name="a"/><Sync name="b"/></SequenceWithMemory>',

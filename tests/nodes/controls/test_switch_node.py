@@ -31,10 +31,6 @@ from ._helpers import (
     wrap,
 )
 
-# Applied at collection time, so that anyio parametrizes the backend without dropping the
-# tests' own parameters (see tests/conftest.py).
-pytestmark = pytest.mark.anyio
-
 SWITCH2 = (
     '<Switch2 name="sw" variable="{v}" case_1="1" case_2="2">'
     '<Act name="a1"/><Act name="a2"/><Sync name="d"/></Switch2>'

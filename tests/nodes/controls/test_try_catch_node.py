@@ -23,10 +23,6 @@ from ._helpers import (
     wrap,
 )
 
-# Applied at collection time, so that anyio parametrizes the backend without dropping the
-# tests' own parameters (see tests/conftest.py).
-pytestmark = pytest.mark.anyio
-
 
 def tc(children: str, attributes: str = "") -> str:
     return f'<TryCatch name="tc" {attributes}>{children}</TryCatch>'

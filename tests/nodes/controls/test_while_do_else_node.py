@@ -9,10 +9,6 @@ from aiobt.nodes.controls import WhileDoElseNode
 
 from ._helpers import Case, Row, assert_matches_oracle, check_rows, oracle_params, params
 
-# Applied at collection time, so that anyio parametrizes the backend without dropping the
-# tests' own parameters (see tests/conftest.py).
-pytestmark = pytest.mark.anyio
-
 
 def wde(children: str) -> str:
     return f'<WhileDoElse name="wde">{children}</WhileDoElse>'
