@@ -7,44 +7,40 @@ halting); ``xml`` (reader and builder); ``factory``; ``observers``; ``testing``.
 
 from __future__ import annotations
 
-from .blackboard import Blackboard as Blackboard, Entry as Entry
-from .errors import (
-    BehaviorTreeError as BehaviorTreeError,
-    BlackboardError as BlackboardError,
-    ExecutionError as ExecutionError,
-    HaltTimeoutError as HaltTimeoutError,
-    LogicError as LogicError,
-    NodeExecutionError as NodeExecutionError,
-    PortError as PortError,
-    RegistrationError as RegistrationError,
-    ScriptError as ScriptError,
-    ScriptSyntaxError as ScriptSyntaxError,
-    TreeStateError as TreeStateError,
-    UnknownNodeError as UnknownNodeError,
-    XMLError as XMLError,
-)
+from .blackboard import Blackboard as Blackboard
+from .blackboard import Entry as Entry
+from .errors import BehaviorTreeError as BehaviorTreeError
+from .errors import BlackboardError as BlackboardError
+from .errors import ExecutionError as ExecutionError
+from .errors import HaltTimeoutError as HaltTimeoutError
+from .errors import LogicError as LogicError
+from .errors import NodeExecutionError as NodeExecutionError
+from .errors import PortError as PortError
+from .errors import RegistrationError as RegistrationError
+from .errors import ScriptError as ScriptError
+from .errors import ScriptSyntaxError as ScriptSyntaxError
+from .errors import TreeStateError as TreeStateError
+from .errors import UnknownNodeError as UnknownNodeError
+from .errors import XMLError as XMLError
 from .factory import BehaviorTreeFactory as BehaviorTreeFactory
 from .nodes.control_node import ControlNode as ControlNode
-from .nodes.coroutine import (
-    CoroActionNode as CoroActionNode,
-    StatefulActionNode as StatefulActionNode,
-)
+from .nodes.coroutine import CoroActionNode as CoroActionNode
+from .nodes.coroutine import StatefulActionNode as StatefulActionNode
 from .nodes.decorator_node import DecoratorNode as DecoratorNode
-from .nodes.leaf import (
-    ActionNodeBase as ActionNodeBase,
-    ConditionNode as ConditionNode,
-    SyncActionNode as SyncActionNode,
-)
-from .nodes.tree_node import NodeConfig as NodeConfig, TreeNode as TreeNode
-from .observers import StatusChangeLogger as StatusChangeLogger, StdCoutLogger as StdCoutLogger
-from .ports import (
-    PortDirection as PortDirection,
-    PortInfo as PortInfo,
-    bidirectional_port as bidirectional_port,
-    input_port as input_port,
-    output_port as output_port,
-)
-from .status import NodeStatus as NodeStatus, NodeType as NodeType
+from .nodes.leaf import ActionNodeBase as ActionNodeBase
+from .nodes.leaf import ConditionNode as ConditionNode
+from .nodes.leaf import SyncActionNode as SyncActionNode
+from .nodes.tree_node import NodeConfig as NodeConfig
+from .nodes.tree_node import TreeNode as TreeNode
+from .observers import StatusChangeLogger as StatusChangeLogger
+from .observers import StdCoutLogger as StdCoutLogger
+from .ports import PortDirection as PortDirection
+from .ports import PortInfo as PortInfo
+from .ports import bidirectional_port as bidirectional_port
+from .ports import input_port as input_port
+from .ports import output_port as output_port
+from .status import NodeStatus as NodeStatus
+from .status import NodeType as NodeType
 from .tree import Tree as Tree
 
 __version__ = "0.1.0"

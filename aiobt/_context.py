@@ -9,11 +9,12 @@ __all__ = ("PendingTask", "TreeContext")
 
 import asyncio
 from collections import deque
-from collections.abc import Awaitable, Callable, Mapping
+from collections.abc import Callable, Coroutine, Mapping
 from typing import TYPE_CHECKING, Any
 
 import anyio
 import anyio.abc
+import anyio.lowlevel
 
 from ._timers import TimerHandle, TimerQueue
 from .errors import HaltTimeoutError, NodeExecutionError, TreeStateError
@@ -81,15 +82,15 @@ class TreeContext:
         if event is not None:
             event.set()
 
-    async def wait_wake_up(self, timeout: float | None) -> bool:
-        """Wait until woken or ``timeout`` seconds passed; True if woken. Clears the flag."""
+    async def wait_wake_up(self, at_most: float | None) -> bool:
+        """Wait until woken or ``at_most`` seconds passed; True if woken. Clears the flag."""
         if not self.wake_flag:
             event = self._wake_event = anyio.Event()
             try:
-                if timeout is None:
+                if at_most is None:
                     await event.wait()
                 else:
-                    with anyio.move_on_after(timeout):
+                    with anyio.move_on_after(at_most):
                         await event.wait()
             finally:
                 self._wake_event = None
@@ -98,7 +99,7 @@ class TreeContext:
         return woken
 
     # -- tasks and timers ---------------------------------------------------------------------
-    def spawn(self, func: Callable[..., Awaitable[Any]], *args: object) -> None:
+    def spawn(self, func: Callable[..., Coroutine[Any, Any, Any]], *args: object) -> None:
         """Start a task owned by the tree's scope."""
         group = self.task_group
         if group is None:
@@ -150,7 +151,7 @@ class TreeContext:
             # Another settle (the timer task, or the tree) is draining the queue: wait for it.
             with anyio.CancelScope(shield=True):
                 while self._settling:
-                    await anyio.sleep(0)
+                    await anyio.lowlevel.checkpoint()
             return
         self._settling = True
         first_error: BaseException | None = None

@@ -97,4 +97,3 @@ class TimerQueue:
         finally:
             self._serving = False
             self._changed = None
-

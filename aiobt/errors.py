@@ -182,9 +182,7 @@ class NodeExecutionError(ExecutionError, RuntimeError):
         self.registration_id = registration_id
         self.node_name = node_name
         self.original_message = original_message
-        super().__init__(
-            f"Exception in node '{node_path}' [{registration_id}]: {original_message}"
-        )
+        super().__init__(f"Exception in node '{node_path}' [{registration_id}]: {original_message}")
 
     def __reduce__(self) -> tuple[object, ...]:
         return (

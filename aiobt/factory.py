@@ -10,7 +10,7 @@ import inspect
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from .errors import LogicError, RegistrationError
 from .nodes.builtins import BUILTIN_NODES
@@ -21,6 +21,10 @@ from .ports import PortInfo, validate_port_name
 from .status import NodeType
 from .xml.model import Document, TreeDefinition
 from .xml.reader import ReaderLimits, read_file, read_text
+
+if TYPE_CHECKING:
+    from .blackboard import Blackboard
+    from .tree import Tree
 
 NodeBuilder = Callable[[str, NodeConfig], TreeNode]
 F = TypeVar("F", bound=Callable[..., Any])
@@ -93,8 +97,9 @@ class BehaviorTreeFactory:
         self._trees: dict[str, TreeDefinition] = {}
         self._documents: list[Document] = []
         for registration_id, node_class in BUILTIN_NODES.items():
-            self._register(registration_id, node_class, node_class, node_class.provided_ports(),
-                           builtin=True)
+            self._register(
+                registration_id, node_class, node_class, node_class.provided_ports(), builtin=True
+            )
 
     # -- node registration --------------------------------------------------------------------
     def _register(
@@ -108,7 +113,7 @@ class BehaviorTreeFactory:
         builtin: bool = False,
         description: str = "",
     ) -> None:
-        if not registration_id or not isinstance(registration_id, str):
+        if not registration_id:
             raise RegistrationError(f"invalid registration ID {registration_id!r}")
         if registration_id in self._registrations:
             raise RegistrationError(f"ID [{registration_id}] already registered")
@@ -136,7 +141,8 @@ class BehaviorTreeFactory:
 
         ``ports`` defaults to ``node_class.provided_ports()``.
         """
-        if not (isinstance(node_class, type) and issubclass(node_class, TreeNode)):
+        # Checked at run time too: the type hint does not stop callers without a type checker.
+        if not (isinstance(node_class, type) and issubclass(node_class, TreeNode)):  # type: ignore[redundant-expr]
             raise RegistrationError(
                 f"register_node_type({registration_id!r}, ...) needs a TreeNode subclass "
                 f"(got {node_class!r})"
@@ -199,7 +205,10 @@ class BehaviorTreeFactory:
                 return CoroActionNode(name, config, function)
 
             self._register(
-                registration_id, CoroActionNode, build_coroutine, ports,
+                registration_id,
+                CoroActionNode,
+                build_coroutine,
+                ports,
                 node_type=NodeType.CONDITION,
             )
         else:
@@ -218,9 +227,7 @@ class BehaviorTreeFactory:
 
         return decorate
 
-    def condition(
-        self, registration_id: str, ports: Iterable[PortInfo] = ()
-    ) -> Callable[[F], F]:
+    def condition(self, registration_id: str, ports: Iterable[PortInfo] = ()) -> Callable[[F], F]:
         """Decorator form of ``register_simple_condition``."""
 
         def decorate(function: F) -> F:
@@ -298,7 +305,7 @@ class BehaviorTreeFactory:
         self._documents.clear()
 
     # -- tree creation ------------------------------------------------------------------------
-    def create_tree(self, tree_id: str | None = None, blackboard: Any = None) -> Any:
+    def create_tree(self, tree_id: str | None = None, blackboard: Blackboard | None = None) -> Tree:
         """Instantiate a registered tree. Without ``tree_id``: the ``main_tree_to_execute`` of
         the first document, or the only registered tree."""
         from .xml.builder import build_tree
@@ -307,15 +314,15 @@ class BehaviorTreeFactory:
             tree_id = self._default_main_tree()
         return build_tree(self, tree_id, blackboard)
 
-    def create_tree_from_text(self, xml: str, blackboard: Any = None) -> Any:
+    def create_tree_from_text(self, xml: str, blackboard: Blackboard | None = None) -> Tree:
         """Register the trees of ``xml`` and create its main tree."""
         return self._create_from_document(read_text(xml, limits=self.reader_limits), blackboard)
 
-    def create_tree_from_file(self, path: str | Path, blackboard: Any = None) -> Any:
+    def create_tree_from_file(self, path: str | Path, blackboard: Blackboard | None = None) -> Tree:
         """Register the trees of a file and create its main tree."""
         return self._create_from_document(read_file(path, limits=self.reader_limits), blackboard)
 
-    def _create_from_document(self, document: Document, blackboard: Any) -> Any:
+    def _create_from_document(self, document: Document, blackboard: Blackboard | None) -> Tree:
         before = set(self._trees)
         self._add_document(document)
         main = document.main_tree_to_execute

@@ -113,12 +113,15 @@ def _make(
     direction: PortDirection, name: str, type_: Any, default: object, description: str
 ) -> PortInfo:
     validate_port_name(name)
-    if direction is PortDirection.OUTPUT and default is not NO_DEFAULT:
-        if not (isinstance(default, str) and is_blackboard_pointer(default)):
-            raise RegistrationError(
-                f"output port {name!r}: the default can only refer to a blackboard entry, "
-                f"i.e. use the syntax '{{key}}' (got {default!r})"
-            )
+    if (
+        direction is PortDirection.OUTPUT
+        and default is not NO_DEFAULT
+        and not (isinstance(default, str) and is_blackboard_pointer(default))
+    ):
+        raise RegistrationError(
+            f"output port {name!r}: the default can only refer to a blackboard entry, "
+            f"i.e. use the syntax '{{key}}' (got {default!r})"
+        )
     return PortInfo(name, direction, type_, default, description)
 
 

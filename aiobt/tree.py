@@ -67,9 +67,7 @@ class Tree:
     ``tick_while_running()`` and ``run()`` open that scope themselves when needed.
     """
 
-    def __init__(
-        self, root: TreeNode, context: TreeContext, subtrees: list[SubtreeInfo]
-    ) -> None:
+    def __init__(self, root: TreeNode, context: TreeContext, subtrees: list[SubtreeInfo]) -> None:
         self.root_node = root
         self.subtrees = subtrees
         self._context = context

@@ -18,7 +18,6 @@ from __future__ import annotations
 import asyncio
 import random
 import time
-
 from typing import Any
 
 import anyio
@@ -167,9 +166,7 @@ def aiobt_idle_timeouts(n: int = 1000, seconds: float = 1.0) -> float:
         return True
 
     factory.register_simple_action("Forever", forever)
-    tree = factory.create_tree_from_text(
-        _xml(n, '<Timeout msec="600000"><Forever/></Timeout>')
-    )
+    tree = factory.create_tree_from_text(_xml(n, '<Timeout msec="600000"><Forever/></Timeout>'))
 
     async def main() -> float:
         async with anyio.create_task_group() as group:
@@ -231,13 +228,16 @@ def main() -> None:
         for n in (1000, 10000):
             ours_h = aiobt_halt(n, kind)
             base_h = asyncio_halt(_durations(n, "coroutine-10ms"))
-            print(f"{kind:<18} {n:>6} | aiobt {_ms(ours_h)} | asyncio {_ms(base_h)} | "
-                  f"x {_ratio(ours_h, base_h)}")
+            print(
+                f"{kind:<18} {n:>6} | aiobt {_ms(ours_h)} | asyncio {_ms(base_h)} | "
+                f"x {_ratio(ours_h, base_h)}"
+            )
     print()
     ours_idle = aiobt_idle_timeouts()
     cpp_idle = btcpp_idle_timeouts()
-    print(f"CPU while 1,000 Timeouts wait 1 s: aiobt {_ms(ours_idle)} ms, BT.CPP {_ms(cpp_idle)} ms")
-
+    print(
+        f"CPU while 1,000 Timeouts wait 1 s: aiobt {_ms(ours_idle)} ms, BT.CPP {_ms(cpp_idle)} ms"
+    )
 
 
 if __name__ == "__main__":

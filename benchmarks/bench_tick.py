@@ -78,15 +78,12 @@ def bench_aiobt(xml: str, nodes: int) -> float:
                     await tick()
                 return time.perf_counter() - start
 
-            # _best is sync; drive it with a small adapter that runs each batch in the loop.
-            results: list[float] = []
             n = 1
             while (await ticks(n)) < 0.05:
                 n *= 2
             n = max(1, int(n * 0.2 / max(await ticks(n), 1e-9)))
-            for _ in range(ROUNDS):
-                results.append(await ticks(n))
-            return min(results) / n / nodes * 1e6
+            best = min([await ticks(n) for _ in range(ROUNDS)])
+            return best / n / nodes * 1e6
 
     return anyio.run(main)
 
@@ -98,7 +95,7 @@ def bench_py_trees(shape: str, nodes: int) -> float | None:
     except ImportError:
         return None
 
-    class PyLeaf(py_trees.behaviour.Behaviour):  # type: ignore[misc]
+    class PyLeaf(py_trees.behaviour.Behaviour):
         def update(self) -> Any:
             return py_trees.common.Status.SUCCESS
 
@@ -154,7 +151,9 @@ def _ratio(a: float, b: float | None) -> str:
 
 def main() -> None:
     print("µs per node-tick (lower is better); ratio = aiobt / peer")
-    print(f"{'tree':<10} {'aiobt':>8} {'py_trees':>8} {'BT.CPP':>8} {'/py_trees':>9} {'/BT.CPP':>7}")
+    print(
+        f"{'tree':<10} {'aiobt':>8} {'py_trees':>8} {'BT.CPP':>8} {'/py_trees':>9} {'/BT.CPP':>7}"
+    )
     for shape, (xml, nodes) in TREES.items():
         ours = bench_aiobt(xml, nodes)
         pyt = None if shape.endswith("+pre") else bench_py_trees(shape, nodes)

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import anyio
+import anyio.lowlevel
 import pytest
 
 import aiobt
@@ -95,9 +96,7 @@ class TestPorts:
         assert (bb.get("a"), bb.get("b")) == (42, 71)
 
     async def test_input_from_the_blackboard_is_converted(self) -> None:
-        tree = factory_with(Goal=Goal).create_tree_from_text(
-            wrap('<Goal goal="{g}" out="{a}"/>')
-        )
+        tree = factory_with(Goal=Goal).create_tree_from_text(wrap('<Goal goal="{g}" out="{a}"/>'))
         tree.root_blackboard().set("g", "5")
         assert await run(tree) is SUCCESS
         assert tree.root_blackboard().get("a") == 51
@@ -116,7 +115,9 @@ class TestPorts:
 
     def test_unknown_node_suggests_close_ids(self) -> None:
         with pytest.raises(aiobt.UnknownNodeError) as info:
-            aiobt.BehaviorTreeFactory().create_tree_from_text(wrap("<Sequense><AlwaysSuccess/></Sequense>"))
+            aiobt.BehaviorTreeFactory().create_tree_from_text(
+                wrap("<Sequense><AlwaysSuccess/></Sequense>")
+            )
         assert "Node not recognized: Sequense" in str(info.value)
         assert "Sequence" in info.value.suggestions
 
@@ -124,8 +125,10 @@ class TestPorts:
         factory = factory_with(Goal=Goal)
         with pytest.raises(aiobt.PortError, match=r"port \[n\] was initially created with type"):
             factory.create_tree_from_text(
-                wrap('<Sequence><Goal goal="{n}"/><Repeat num_cycles="{n}"><AlwaysSuccess/>'
-                     '</Repeat><Sleep msec="{n}"/><Goal color="{n}"/></Sequence>')
+                wrap(
+                    '<Sequence><Goal goal="{n}"/><Repeat num_cycles="{n}"><AlwaysSuccess/>'
+                    '</Repeat><Sleep msec="{n}"/><Goal color="{n}"/></Sequence>'
+                )
             )
 
     def test_script_syntax_error_names_the_element_with_a_caret(self) -> None:
@@ -159,7 +162,9 @@ class TestTrees:
         factory = aiobt.BehaviorTreeFactory()
         with pytest.raises(aiobt.XMLError, match="Main -> A -> Main"):
             factory.create_tree_from_text(
-                wrap('<SubTree ID="A"/>', '<BehaviorTree ID="A"><SubTree ID="Main"/></BehaviorTree>')
+                wrap(
+                    '<SubTree ID="A"/>', '<BehaviorTree ID="A"><SubTree ID="Main"/></BehaviorTree>'
+                )
             )
 
     def test_tree_id_may_not_be_a_node_id(self) -> None:
@@ -186,8 +191,7 @@ class TestTrees:
     async def test_include_is_relative_to_the_including_file(self, tmp_path: Path) -> None:
         (tmp_path / "sub").mkdir()
         (tmp_path / "sub" / "other.xml").write_text(
-            '<root BTCPP_format="4"><BehaviorTree ID="Other"><AlwaysFailure/></BehaviorTree>'
-            "</root>"
+            '<root BTCPP_format="4"><BehaviorTree ID="Other"><AlwaysFailure/></BehaviorTree></root>'
         )
         main = tmp_path / "main.xml"
         main.write_text(
@@ -236,7 +240,7 @@ class TestSimpleActions:
 
         @factory.condition("Remote")
         async def remote(node: Any) -> bool:
-            await anyio.sleep(0)
+            await anyio.lowlevel.checkpoint()
             return False
 
         tree = factory.create_tree_from_text(wrap("<Remote/>"))
@@ -246,5 +250,7 @@ class TestSimpleActions:
         factory = aiobt.BehaviorTreeFactory()
         factory.register_simple_action("Bad", lambda node: RUNNING)
         tree = factory.create_tree_from_text(wrap("<Sequence><Bad/></Sequence>"))
-        with pytest.raises(aiobt.NodeExecutionError, match="SyncActionNode MUST never return RUNNING"):
+        with pytest.raises(
+            aiobt.NodeExecutionError, match="SyncActionNode MUST never return RUNNING"
+        ):
             await run(tree)

@@ -94,9 +94,7 @@ async def test_root_skipped_ends_every_mode() -> None:
 
 async def test_control_returning_skipped_ends_idle() -> None:
     """Differs from BT.CPP: the Sequence is IDLE again, so its own _successIf is checked."""
-    tree = make(
-        '<Sequence _successIf="s"><AlwaysSuccess _skipIf="true"/></Sequence>'
-    )
+    tree = make('<Sequence _successIf="s"><AlwaysSuccess _skipIf="true"/></Sequence>')
     tree.root_blackboard().set("s", False)
     async with tree:
         assert await tree.tick_once() is SKIPPED
@@ -167,7 +165,9 @@ async def test_tick_while_running_without_sleep_waits_for_wake_ups_only() -> Non
 
     factory.register_simple_condition("Count", count)
     factory.register_simple_action("Slow", slow)
-    tree = factory.create_tree_from_text(wrap("<ReactiveSequence><Count/><Slow/></ReactiveSequence>"))
+    tree = factory.create_tree_from_text(
+        wrap("<ReactiveSequence><Count/><Slow/></ReactiveSequence>")
+    )
     assert await tree.tick_while_running(sleep=None) is SUCCESS
     # one tick to start, one when the task finished: nothing polled in between
     assert len(ticks) == 2

@@ -146,9 +146,7 @@ class CoroActionNode(ActionNodeBase):
     Subclass and override ``run()``, or register a function with ``register_simple_action``.
     """
 
-    def __init__(
-        self, name: str, config: NodeConfig, function: CoroFunction | None = None
-    ) -> None:
+    def __init__(self, name: str, config: NodeConfig, function: CoroFunction | None = None) -> None:
         super().__init__(name, config)
         self._function = function
         self._run: _Run | None = None
@@ -217,9 +215,7 @@ class CoroActionNode(ActionNodeBase):
             )
         return status
 
-    def _start(
-        self, context: TreeContext, run: _Run, coro: Coroutine[Any, Any, object]
-    ) -> None:
+    def _start(self, context: TreeContext, run: _Run, coro: Coroutine[Any, Any, object]) -> None:
         loop = context.loop
         if loop is not None:
             # asyncio: the coroutine is the task; its end is seen in a done callback.

@@ -12,9 +12,9 @@ import time
 from collections.abc import Callable, Iterator, Mapping
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from ..errors import BlackboardError, LogicError, NodeExecutionError, PortError
 from ..blackboard import EMPTY
 from ..convert import convert_from_string, number_to_string
+from ..errors import BlackboardError, LogicError, NodeExecutionError, PortError
 from ..ports import PortInfo, PortsList, blackboard_key
 from ..script import to_bool
 from ..status import NodeStatus, NodeType
@@ -448,4 +448,3 @@ def _cast(value: object, target: Any, path: str, port: str) -> object:
         raise BlackboardError(f"get_input() of node '{path}' port [{port}]: {exc}", port) from None
     # Types the port does not know how to cast (user objects) are passed through.
     return value
-

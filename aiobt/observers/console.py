@@ -1,4 +1,5 @@
-"""StdCoutLogger: one ``NAME  PREV -> NEW`` line per transition (BT.CPP loggers/bt_cout_logger.cpp)."""
+"""StdCoutLogger: one ``NAME  PREV -> NEW`` line per transition
+(BT.CPP loggers/bt_cout_logger.cpp)."""
 
 from __future__ import annotations
 

@@ -11,9 +11,9 @@ from __future__ import annotations
 __all__ = ("CONDITION_ATTRIBUTES", "MAX_TREE_DEPTH", "build_tree", "check_document")
 
 import difflib
+import itertools
 import re
 import sys
-import itertools
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Final
@@ -55,8 +55,16 @@ _FRAMES_PER_LEVEL: Final = 4
 _FRAME_MARGIN: Final = 500
 _INTEGER: Final = re.compile(r"-?[0-9]+")
 _REAL: Final = re.compile(r"-?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
-_TRUE_WORDS: Final = {"true": True, "True": True, "TRUE": True, "1": True,
-                      "false": False, "False": False, "FALSE": False, "0": False}
+_TRUE_WORDS: Final = {
+    "true": True,
+    "True": True,
+    "TRUE": True,
+    "1": True,
+    "false": False,
+    "False": False,
+    "FALSE": False,
+    "0": False,
+}
 
 
 def _where(element: NodeElement) -> str:
@@ -85,7 +93,9 @@ def check_document(factory: BehaviorTreeFactory, document: Document) -> None:
 def _check_element(factory: BehaviorTreeFactory, element: NodeElement) -> None:
     if element.is_subtree:
         if element.children:
-            raise element.error(f"<SubTree> with ID '{element.subtree_id}' should not have any child")
+            raise element.error(
+                f"<SubTree> with ID '{element.subtree_id}' should not have any child"
+            )
         if element.subtree_id and factory.registration(element.subtree_id) is not None:
             raise element.error(
                 f"<SubTree> ID '{element.subtree_id}' is the name of a registered node, "
@@ -216,8 +226,7 @@ class _Builder:
                 raise PortError(
                     f"{_where(element)}: a port with name [{attribute}] is found in the XML "
                     f"but not in the provided ports of its registered node type "
-                    f"[{manifest.registration_id}]"
-                    + _known_ports(manifest.ports)
+                    f"[{manifest.registration_id}]" + _known_ports(manifest.ports)
                 )
             self._bind_port(element, blackboard, info, value, inputs, outputs, literals)
         for info in manifest.ports:
@@ -240,8 +249,8 @@ class _Builder:
             other_attributes=others,
         )
         node = self._construct(element, registration, name, config)
-        for port, value in literals.items():
-            node.set_literal(port, value)
+        for port, literal in literals.items():
+            node.set_literal(port, literal)
         self._install(node, registration.manifest.registration_id, conditions)
         return node
 
@@ -279,7 +288,9 @@ class _Builder:
         try:
             return parse_script(code)
         except ScriptSyntaxError as exc:
-            raise exc.located(f'{element.location}, {element.describe()} {attribute}="{code}"') from None
+            raise exc.located(
+                f'{element.location}, {element.describe()} {attribute}="{code}"'
+            ) from None
 
     def _bind_port(
         self,
@@ -334,7 +345,7 @@ class _Builder:
         element = frame.element
         subtree_id = element.subtree_id or ""
         if subtree_id in frame.chain:
-            cycle = " -> ".join((*frame.chain[frame.chain.index(subtree_id):], subtree_id))
+            cycle = " -> ".join((*frame.chain[frame.chain.index(subtree_id) :], subtree_id))
             raise element.error(
                 f"Recursive behavior tree cycle detected: tree '{subtree_id}' references "
                 f"itself (directly or indirectly): {cycle}"

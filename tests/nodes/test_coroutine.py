@@ -6,6 +6,7 @@ from __future__ import annotations
 from typing import Any
 
 import anyio
+import anyio.lowlevel
 import pytest
 
 import aiobt
@@ -26,7 +27,7 @@ async def no_await(node: Any) -> bool:
 
 
 async def with_await(node: Any) -> bool:
-    await anyio.sleep(0)
+    await anyio.lowlevel.checkpoint()
     return True
 
 
@@ -50,13 +51,15 @@ async def test_coroutine_without_await_finishes_in_the_same_tick() -> None:
     assert calls == ["c"]
 
 
-@pytest.mark.parametrize(("value", "expected"), [(True, SUCCESS), (None, SUCCESS), (False, FAILURE),
-                                                  (SUCCESS, SUCCESS), (FAILURE, FAILURE)])
+@pytest.mark.parametrize(
+    ("value", "expected"),
+    [(True, SUCCESS), (None, SUCCESS), (False, FAILURE), (SUCCESS, SUCCESS), (FAILURE, FAILURE)],
+)
 async def test_coroutine_return_values_map_to_statuses(value: object, expected: NodeStatus) -> None:
     factory = aiobt.BehaviorTreeFactory()
 
     async def act(node: Any) -> object:
-        await anyio.sleep(0)
+        await anyio.lowlevel.checkpoint()
         return value
 
     factory.register_simple_action("Act", act)
@@ -134,7 +137,9 @@ async def test_cancelling_tick_while_running_halts_and_reraises() -> None:
 
     factory.register_simple_action("Work", work)
     tree = factory.create_tree_from_text(
-        wrap('<Parallel><Work name="a" _onHalted="ha:=1"/><Work name="b" _onHalted="hb:=1"/></Parallel>')
+        wrap(
+            '<Parallel><Work name="a" _onHalted="ha:=1"/><Work name="b" _onHalted="hb:=1"/></Parallel>'
+        )
     )
     with anyio.move_on_after(0.05) as scope:
         await tree.tick_while_running(sleep=None)
@@ -183,7 +188,7 @@ async def test_halt_timeout_raises_instead_of_hanging() -> None:
         while not stop.is_set():
             try:
                 await anyio.sleep(0.01)
-            except anyio.get_cancelled_exc_class():
+            except anyio.get_cancelled_exc_class():  # noqa: PERF203 - the fault under test
                 if stop.is_set():
                     raise
         return True
@@ -202,7 +207,7 @@ async def test_tick_once_outside_the_scope_is_a_clear_error() -> None:
     factory = aiobt.BehaviorTreeFactory()
 
     async def work(node: Any) -> bool:
-        await anyio.sleep(0)
+        await anyio.lowlevel.checkpoint()
         return True
 
     factory.register_simple_action("Work", work)

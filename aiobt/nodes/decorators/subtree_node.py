@@ -1,4 +1,5 @@
-"""SubTreeNode: the node an XML ``<SubTree ID="X"/>`` becomes (BT.CPP src/decorators/subtree_node.cpp)."""
+"""SubTreeNode: what an XML ``<SubTree ID="X"/>`` becomes
+(BT.CPP src/decorators/subtree_node.cpp)."""
 
 from __future__ import annotations
 
