@@ -25,7 +25,7 @@ import ast
 import gc
 import itertools
 import linecache
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any, Final
@@ -188,8 +188,8 @@ def _type_is(value: ast.expr, type_name: str) -> ast.expr:
     return _is(_call("type", value), _load(type_name))
 
 
-def _and(tests: list[ast.expr]) -> ast.expr:
-    return tests[0] if len(tests) == 1 else ast.BoolOp(ast.And(), tests)
+def _and(tests: Sequence[ast.expr]) -> ast.expr:
+    return tests[0] if len(tests) == 1 else ast.BoolOp(ast.And(), list(tests))
 
 
 def _in_range(value: ast.expr, low: object, high: object) -> ast.expr:
@@ -576,7 +576,14 @@ class _Compiler:
             if l_bool is None or r_bool is None:
                 return None
             bool_op: ast.boolop = ast.And() if op == "&&" else ast.Or()
-            return [_set(result, ast.BoolOp(bool_op, [l_bool, r_bool]))]
+            fast = [_set(result, ast.BoolOp(bool_op, [l_bool, r_bool]))]
+            # A negative double is no bool for BT.CPP (bool counts as unsigned).
+            signs = [
+                ast.Compare(value.ref(), [ast.GtE()], [_const(0.0)])
+                for value, kind in ((left, types[0]), (right, types[1]))
+                if kind == "float" and not (value.name is None and value.value >= 0.0)
+            ]
+            return [ast.If(_and(signs), fast, slow())] if signs else fast
 
         self._dispatch((left, right), ("float", "bool"), build, slow)
         self._release(left, right)
@@ -839,10 +846,10 @@ class _Compiler:
             )
             return [ast.Expr(call)]
 
+        value = self._materialize(value)  # a comparison result is stored as 1.0 / 0.0
         if not self._inline:
             self._emit(*slow())
             return
-        value = self._materialize(value)
         overwrite = [_set_attr(entry, "value", value.ref()), _bump(entry)]
         as_int = ast.NamedExpr(ast.Name("_i", ast.Store()), _call("_int", value.ref()))
         int_from_float = [

@@ -96,7 +96,10 @@ def _to_int64(value: int | float) -> int:
 
 
 def _number_to_bool(value: int | float) -> bool:
-    """BT.CPP ``cast<bool>`` of a number: any double; only the integers 0 and 1."""
+    """BT.CPP ``cast<bool>`` of a number: a double that is not negative (NaN is true); only
+    the integers 0 and 1. (bool counts as unsigned, so negative numbers are refused first.)"""
+    if value < 0:
+        raise ValueError("Value is negative and can't be converted to unsigned")
     if isinstance(value, float):
         return value != 0.0
     if value == 0 or value == 1:
@@ -310,19 +313,20 @@ def ternary_test(condition: object) -> bool:
 def to_bool(value: object) -> bool:
     """A script result as a boolean, for ScriptCondition and the pre-conditions (spec §2.4).
 
-    Floats: non-zero is true (NaN too). Integers (int, bool, IntEnum): only 0 and 1.
+    Floats: non-zero is true (NaN too), negative ones are refused. Integers (int, bool,
+    IntEnum): only 0 and 1.
 
     Raises:
         ScriptError: an integer other than 0 and 1 ("Implicit casting to bool is not
-            allowed"), a string, another type, or an empty value.
+            allowed"), a negative number, a string, another type, or an empty value.
     """
+    if type(value) is float and value >= 0.0:
+        return value != 0.0
     if value is True:
         return True
     if value is False:
         return False
-    if isinstance(value, float):
-        return value != 0.0
-    if isinstance(value, int):
+    if isinstance(value, (int, float)):
         try:
             return _number_to_bool(value)
         except ValueError as exc:

@@ -61,6 +61,9 @@ RUNTIME_ERRORS: list[tuple[str, str]] = [
         "x := 3; 1 || x",
         "Logic operators are not allowed if one of the operands is not castable to bool",
     ),
+    ("-1.0 && 1", "Logic operators are not allowed if one of the operands is not castable to bool"),
+    ("1 || -0.5", "Logic operators are not allowed if one of the operands is not castable to bool"),
+    ("x := 0.5; 1 && -x", "Logic operators are not allowed if one of the operands is not castable"),
     ("~(1e19)", "Number out of range for bitwise operation"),
     (
         "9223372036854775807+1",

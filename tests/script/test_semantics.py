@@ -212,6 +212,10 @@ ASSIGNMENTS: list[tuple[str, dict[str, object]]] = [
     ("s:='x'; s:=s..1", {"s": "x1"}),
     ("n:=1; n:=n<2", {"n": 1}),
     ("f:=1.5; f:=f<2", {"f": 1.0}),
+    ("b:=(1 < 2)", {"b": 1.0}),
+    ("b:=!0", {"b": 1.0}),
+    ("b:=1 && 0", {"b": 0.0}),
+    ("b:=1; b:=(b == 1) ? 1 < 2 : 0", {"b": 1}),
 ]
 
 
@@ -220,6 +224,17 @@ def test_assignment(code: str, entries: dict[str, object]) -> None:
     bb = Blackboard.create()
     run(code, bb, ENUMS)
     values = local_values(bb)
+    assert values.keys() == entries.keys()
+    for key, expected in entries.items():
+        assert same(values[key], expected), f"{key} = {values[key]!r}"
+
+
+@pytest.mark.parametrize(("code", "entries"), ASSIGNMENTS)
+def test_assignment_without_inline_fast_paths(code: str, entries: dict[str, object]) -> None:
+    bb = Blackboard.create()
+    run("_pad := 0;" + "_pad;" * (INLINE_LIMIT // 2 + 1) + code, bb, ENUMS)
+    values = local_values(bb)
+    del values["_pad"]
     assert values.keys() == entries.keys()
     for key, expected in entries.items():
         assert same(values[key], expected), f"{key} = {values[key]!r}"
@@ -437,7 +452,8 @@ def test_to_bool(value: object, expected: bool) -> None:
     ("value", "message"),
     [
         (2, r"^Implicit casting to bool is not allowed"),
-        (-1, r"^Implicit casting to bool is not allowed"),
+        (-0.5, r"^Value is negative and can't be converted to unsigned"),
+        (-1, r"^Value is negative and can't be converted to unsigned"),
         ("true", r"no known safe conversion between \[str\] and \[bool\]"),
         ("", r"no known safe conversion between \[str\] and \[bool\]"),
         ([1], r"no known safe conversion between \[list\] and \[bool\]"),
