@@ -80,21 +80,31 @@ class SleepNode(StatefulActionNode):
         self._cancel_timer()
         self._fired = False
         self._timer = context.call_later(msec / 1000.0, self._on_timer)
+        self._quiet = self._may_be_quiet()
         return RUNNING
 
     def on_running(self) -> NodeStatus:
         if self._fired:
             self._fired = False
             return SUCCESS
+        self._quiet = self._may_be_quiet()
         return RUNNING
 
+    def _may_be_quiet(self) -> bool:
+        # Waiting on the timer only: ticking again changes nothing until it fires (unless a
+        # `_while`, evaluated on every tick, is attached).
+        conditions = self._conditions
+        return conditions is None or conditions.while_ is None
+
     def on_halted(self) -> None:
+        self._quiet = False
         self._cancel_timer()
         self._fired = False
 
     def _on_timer(self) -> None:
         self._timer = None
         self._fired = True
+        self._wake()
         self.emit_wake_up()
 
     def _cancel_timer(self) -> None:

@@ -74,6 +74,8 @@ class ParallelAllNode(ControlNode):
         self._completed: set[int] = set()
         #: Failures among ``_completed``.
         self._failure = 0
+        #: Indices of the children to tick: neither completed nor quiet (see ParallelNode).
+        self._active: set[int] = set()
 
     def tick(self) -> NodeStatus:
         try:
@@ -87,22 +89,26 @@ class ParallelAllNode(ControlNode):
         threshold = resolve_threshold(max_failures, count)
         if count < threshold:
             raise LogicError("Number of children is less than threshold. Can never fail.")
+        completed = self._completed
+        active = self._active
         if self.status is not RUNNING:
             self.set_status(RUNNING)
-        completed = self._completed
+            active.update(range(count))
         skipped = 0
-        # Every tick visits every child, waiting ones included: see ParallelNode.tick for
-        # where the "quiet" mechanism would make this cost proportional to what changed.
-        for index in range(count):
-            if index in completed:
-                continue
-            result = children[index].execute_tick()
+        # Only children that can have changed are ticked (see ParallelNode._active); the
+        # result is decided once all are done, so the order of the others does not matter.
+        for index in range(count) if len(active) == count else sorted(active):
+            child = children[index]
+            result = child.execute_tick()
             if result is RUNNING:
-                pass
+                if child._quiet:
+                    active.discard(index)
             elif result is SUCCESS:
                 completed.add(index)
+                active.discard(index)
             elif result is FAILURE:
                 completed.add(index)
+                active.discard(index)
                 self._failure += 1
             elif result is SKIPPED:
                 skipped += 1
@@ -113,12 +119,20 @@ class ParallelAllNode(ControlNode):
         if skipped + len(completed) >= count:
             self.halt_children(0)
             completed.clear()
+            active.clear()
             result = FAILURE if self._failure >= threshold else SUCCESS
             self._failure = 0
             return result
+        conditions = self._conditions
+        self._quiet = not active and (conditions is None or conditions.while_ is None)
         return RUNNING
+
+    def _child_woke(self, index: int) -> None:
+        self._active.add(index)
 
     def halt(self) -> None:
         self._completed.clear()
+        self._active.clear()
         self._failure = 0
+        self._quiet = False
         ControlNode.halt(self)

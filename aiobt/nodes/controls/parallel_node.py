@@ -97,6 +97,13 @@ class ParallelNode(ControlNode):
         self._completed: set[int] = set()
         self._success = 0
         self._failure = 0
+        #: Indices of the children to tick: neither completed nor quiet. Invariant: a child
+        #: left out is completed, or RUNNING and quiet (it calls ``_child_woke`` when that
+        #: ends), so ticking only these children gives the result ticking all of them would,
+        #: at a cost in proportion to what changed.
+        self._active: set[int] = set()
+        #: The thresholds read on the previous tick; a change makes every child active.
+        self._ports: tuple[int, int] | None = None
 
     def _read(self, port: str) -> int:
         try:
@@ -115,31 +122,38 @@ class ParallelNode(ControlNode):
             raise LogicError("Number of children is less than threshold. Can never succeed.")
         if count < required_failure:
             raise LogicError("Number of children is less than threshold. Can never fail.")
+        completed = self._completed
+        active = self._active
         if self.status is not RUNNING:
             self.set_status(RUNNING)
-        completed = self._completed
+            active.update(range(count))
+        ports = (success_count, failure_count)
+        if ports != self._ports:
+            # Thresholds read from the blackboard changed: visit every child, as BT.CPP does.
+            self._ports = ports
+            active.update(i for i in range(count) if i not in completed)
         skipped = 0
-        # Every tick visits every child, waiting ones included, so the cost grows with the
-        # number of children. Where the "quiet" mechanism goes: a RUNNING child with
-        # ``_quiet`` set cannot change before ``_wake()``, which reports it through
-        # ``_child_woke(index)``; keeping the indices of the non-quiet, non-completed children
-        # would let this loop visit only those. The threshold checks depend only on the
-        # counts (and on the position, for the early exit), so they stay as they are.
-        for index in range(count):
-            if index not in completed:
-                result = children[index].execute_tick()
-                if result is RUNNING:
-                    pass
-                elif result is SUCCESS:
-                    completed.add(index)
-                    self._success += 1
-                elif result is FAILURE:
-                    completed.add(index)
-                    self._failure += 1
-                elif result is SKIPPED:
-                    skipped += 1
-                else:
-                    raise LogicError(f"[{self.name}]: A children should not return IDLE")
+        order = range(count) if len(active) == count else sorted(active)
+        for index in order:
+            child = children[index]
+            result = child.execute_tick()
+            if result is RUNNING:
+                if child._quiet:
+                    active.discard(index)
+            elif result is SUCCESS:
+                completed.add(index)
+                active.discard(index)
+                self._success += 1
+            elif result is FAILURE:
+                completed.add(index)
+                active.discard(index)
+                self._failure += 1
+            elif result is SKIPPED:
+                skipped += 1
+            else:
+                raise LogicError(f"[{self.name}]: A children should not return IDLE")
+            # Checked after every child, as in BT.CPP; the counts only change at a child that
+            # was ticked, so checking after the others too would find the same.
             succeeded = self._success
             if succeeded >= required_success or (
                 success_count < 0 and succeeded + skipped >= required_success
@@ -152,13 +166,21 @@ class ParallelNode(ControlNode):
                 self._clear()
                 self.reset_children()
                 return FAILURE
+        conditions = self._conditions
+        self._quiet = not active and (conditions is None or conditions.while_ is None)
         return SKIPPED if skipped == count else RUNNING
+
+    def _child_woke(self, index: int) -> None:
+        self._active.add(index)
 
     def _clear(self) -> None:
         self._completed.clear()
         self._success = 0
         self._failure = 0
+        self._active.clear()
+        self._ports = None
 
     def halt(self) -> None:
         self._clear()
+        self._quiet = False
         ControlNode.halt(self)
