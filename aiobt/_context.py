@@ -65,6 +65,8 @@ class TreeContext:
         self.native_tasks: set[asyncio.Task[Any]] = set()
         #: Set by emit_wake_up(); cleared by whoever consumes the wake-up.
         self.wake_flag = False
+        #: True while the root is being ticked.
+        self.ticking = False
         self._wake_event: anyio.Event | None = None
         #: Work left by halts, in order: a halted task to await, or an _onHalted to run.
         self.pending: deque[PendingTask | Callable[[], None]] = deque()
@@ -75,6 +77,13 @@ class TreeContext:
         self.timers = TimerQueue(self)
 
     # -- wake-up ------------------------------------------------------------------------------
+    def on_blackboard_write(self) -> None:
+        """A blackboard of this tree was written by ``set``/``unset``. Outside a tick (another
+        task, the user's code) that may change what a reactive node decides: wake the tree.
+        Inside a tick the tick itself is the reader, so nothing is asked for."""
+        if not self.ticking:
+            self.emit_wake_up()
+
     def emit_wake_up(self) -> None:
         """Ask the tree to tick again as soon as possible."""
         self.wake_flag = True

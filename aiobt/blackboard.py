@@ -12,6 +12,7 @@ from __future__ import annotations
 
 __all__ = ("EMPTY", "Blackboard", "Entry", "copy_into", "is_strongly_typed", "type_name")
 
+import weakref
 from collections.abc import Callable, Iterator
 from enum import IntEnum
 from typing import Any, Final, final
@@ -179,7 +180,7 @@ class Blackboard:
     ``bb.get_entry(key) is not None``.
     """
 
-    __slots__ = ("__weakref__", "_autoremap", "_parent", "_remapping", "_storage")
+    __slots__ = ("__weakref__", "_autoremap", "_parent", "_remapping", "_storage", "_watchers")
 
     def __init__(self, parent: Blackboard | None = None) -> None:
         #: Local entries. Invariant: no key starts with '@' (the script compiler relies on a
@@ -189,6 +190,10 @@ class Blackboard:
         #: internal key -> key in the parent (SubTree port remapping).
         self._remapping: dict[str, str] = {}
         self._autoremap = False
+        #: Called after ``set``/``unset``: the trees using this blackboard, which then tick
+        #: again (a reactive condition may see the change). Weak: a tree that is gone is
+        #: dropped, the blackboard does not keep it alive.
+        self._watchers: list[weakref.WeakMethod[Callable[[], None]]] = []
 
     @classmethod
     def create(cls, parent: Blackboard | None = None) -> Blackboard:
@@ -323,6 +328,22 @@ class Blackboard:
 
     # -- values ---------------------------------------------------------------------------
 
+    def add_watcher(self, callback: Callable[[], None]) -> None:
+        """Call the bound method ``callback`` after every ``set``/``unset`` on this
+        blackboard (held weakly)."""
+        self._watchers.append(weakref.WeakMethod(callback))
+
+    def _notify(self) -> None:
+        alive = False
+        for ref in self._watchers:
+            callback = ref()
+            if callback is None:
+                continue
+            alive = True
+            callback()
+        if not alive:
+            self._watchers.clear()
+
     def set(self, key: str, value: object) -> None:
         """Write ``value`` to ``key`` with BT.CPP's type-lock rules (spec §4.4).
 
@@ -343,8 +364,10 @@ class Blackboard:
             entry = self.create_entry(key, declared)
             entry.value = value
             entry.sequence_id += 1
-            return
-        self._write(key, entry, value)
+        else:
+            self._write(key, entry, value)
+        if self._watchers:
+            self._notify()
 
     def _write(self, key: str, entry: Entry, value: object) -> None:
         declared = entry.type
@@ -392,7 +415,8 @@ class Blackboard:
 
     def unset(self, key: str) -> None:
         """Remove the local entry ``key`` (no remapping, no ``@``); a missing key is a no-op."""
-        self._storage.pop(key, None)
+        if self._storage.pop(key, None) is not None and self._watchers:
+            self._notify()
 
     def get_keys(self) -> list[str]:
         """The local keys."""

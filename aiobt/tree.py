@@ -179,17 +179,16 @@ class Tree:
                 await context.settle()
             context.raise_background_error()
             while True:
-                status = root.execute_tick()
+                status = self._tick_root_once()
                 if context.pending:
                     await context.settle()
                 if mode is not _Mode.EXACTLY_ONCE:
                     reticks = 0
                     while status is RUNNING and context.wake_flag:
-                        context.wake_flag = False
                         reticks += 1
                         if reticks % _RETICKS_PER_CHECKPOINT == 0:
                             await anyio.lowlevel.checkpoint()
-                        status = root.execute_tick()
+                        status = self._tick_root_once()
                         if context.pending:
                             await context.settle()
                 if status is SUCCESS or status is FAILURE:
@@ -212,6 +211,17 @@ class Tree:
             with anyio.CancelScope(shield=True):
                 await self._halt_everything(suppress=True)
             raise
+
+    def _tick_root_once(self) -> NodeStatus:
+        context = self._context
+        # This tick serves every wake-up asked for before it; only those asked for during
+        # or after it make tick_once() tick again.
+        context.wake_flag = False
+        context.ticking = True
+        try:
+            return self.root_node.execute_tick()
+        finally:
+            context.ticking = False
 
     # -- halting ------------------------------------------------------------------------------
     async def halt_tree(self) -> None:

@@ -262,3 +262,47 @@ async def test_deep_chain_ticks_without_recursion_error() -> None:
     tree = make("<Inverter>" * depth + "<AlwaysSuccess/>" + "</Inverter>" * depth)
     async with tree:
         assert await tree.tick_once() is SUCCESS  # an even number of inversions
+
+
+async def test_blackboard_write_from_another_task_wakes_the_tree() -> None:
+    tree = make('<Precondition if="go" else="RUNNING"><AlwaysSuccess/></Precondition>')
+    bb = tree.root_blackboard()
+    bb.set("go", False)
+
+    async def later() -> None:
+        await anyio.sleep(0.01)
+        bb.set("go", True)  # no explicit wake-up: the write itself wakes the tree
+
+    async with anyio.create_task_group() as group:
+        group.start_soon(later)
+        with anyio.fail_after(5):
+            assert await tree.tick_while_running(sleep=None) is SUCCESS
+
+
+class Writer(aiobt.StatefulActionNode):
+    """RUNNING forever, writing its output on every tick."""
+
+    ports = (aiobt.output_port("out", int),)
+    runs = 0
+
+    def on_start(self) -> NodeStatus:
+        self.set_output("out", 1)
+        return RUNNING
+
+    def on_running(self) -> NodeStatus:
+        type(self).runs += 1
+        self.set_output("out", 2)
+        return RUNNING
+
+
+async def test_blackboard_writes_inside_a_tick_do_not_retick() -> None:
+    Writer.runs = 0
+    tree = make('<Writer out="{x}"/>', Writer=Writer)
+    recorder = Recorder(tree)
+    async with tree:
+        tree.root_blackboard().set("x", 0)  # a write before the tick is served by the tick
+        assert await tree.tick_once() is RUNNING
+        assert await tree.tick_once() is RUNNING
+    assert tree.root_blackboard().get("x") == 2
+    assert Writer.runs == 1  # one tick per tick_once: its own writes asked for nothing
+    assert recorder.take()[0] == "Writer IDLE->RUNNING"

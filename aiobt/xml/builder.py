@@ -175,7 +175,21 @@ class _Builder:
             stack.extend(reversed(children))
         assert root is not None
         _ensure_recursion_limit(deepest)
+        self._watch_blackboards()
         return Tree(root, self.context, self.subtrees)
+
+    def _watch_blackboards(self) -> None:
+        """Writes to the tree's blackboards from outside a tick wake the tree."""
+        seen: set[int] = set()
+        scopes: list[Blackboard | None] = [info.blackboard for info in self.subtrees]
+        parent = self.blackboard.parent
+        while parent is not None:  # an external "global" blackboard above the main one
+            scopes.append(parent)
+            parent = parent.parent
+        for scope in scopes:
+            if scope is not None and id(scope) not in seen:
+                seen.add(id(scope))
+                scope.add_watcher(self.context.on_blackboard_write)
 
     def _definition(self, tree_id: str, element: NodeElement | None) -> TreeDefinition:
         definition = self.factory.tree_definition(tree_id)
