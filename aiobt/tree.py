@@ -157,9 +157,11 @@ class Tree:
     async def tick_while_running(self, sleep: float | None = 0.01) -> NodeStatus:
         """Tick until the root returns SUCCESS, FAILURE or SKIPPED.
 
-        Between ticks it waits for a wake-up (a task finished, a timer fired, a node asked
-        for it) or at most ``sleep`` seconds; ``sleep=None`` waits for wake-ups only, which
-        suits trees whose RUNNING leaves are all coroutine actions and timers.
+        Between ticks it waits for a wake-up (a task finished, a timer fired, a blackboard
+        written from outside, a node asked for it) or at most ``sleep`` seconds, the polling
+        period that stateful and reactive nodes need; ``sleep=None`` waits for wake-ups only.
+        When everything RUNNING waits on a task or a timer, it waits for wake-ups only anyway,
+        whatever ``sleep`` says: a tree waiting on its tasks uses no CPU.
         """
         if self._group_cm is None:
             async with self:
@@ -198,7 +200,11 @@ class Tree:
                 context.raise_background_error()
                 if mode is not _Mode.WHILE_RUNNING or status is not RUNNING:
                     return status
-                if sleep is not None and sleep <= 0:
+                if root._quiet:
+                    # Everything running waits on a task or a timer, which will wake the
+                    # tree: no polling, no CPU.
+                    await context.wait_wake_up(None)
+                elif sleep is not None and sleep <= 0:
                     context.wake_flag = False
                     await anyio.lowlevel.checkpoint()
                 else:

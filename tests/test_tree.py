@@ -306,3 +306,31 @@ async def test_blackboard_writes_inside_a_tick_do_not_retick() -> None:
     assert tree.root_blackboard().get("x") == 2
     assert Writer.runs == 1  # one tick per tick_once: its own writes asked for nothing
     assert recorder.take()[0] == "Writer IDLE->RUNNING"
+
+
+async def test_waiting_on_tasks_does_not_poll_even_with_a_sleep() -> None:
+    factory = aiobt.BehaviorTreeFactory()
+    ticks: list[int] = []
+
+    async def slow(node: Any) -> bool:
+        await anyio.sleep(0.2)
+        return True
+
+    factory.register_simple_action("Slow", slow)
+    tree = factory.create_tree_from_text(
+        wrap("<Sequence><Inverter><AlwaysFailure/></Inverter><SubTree ID='S'/></Sequence>")
+        .replace(
+            "</root>", "<BehaviorTree ID='S'><Sequence><Slow/></Sequence></BehaviorTree></root>"
+        )
+        .replace('<root BTCPP_format="4">', '<root BTCPP_format="4" main_tree_to_execute="Main">')
+    )
+    root = tree.root_node
+    original = root.tick
+
+    def counting_tick() -> NodeStatus:
+        ticks.append(1)
+        return original()
+
+    root.tick = counting_tick  # type: ignore[method-assign]
+    assert await tree.tick_while_running(sleep=0.001) is SUCCESS
+    assert len(ticks) == 2  # 0.2 s at a 1 ms poll would be ~200 ticks

@@ -127,6 +127,9 @@ class TreeNode:
     #: Controls and decorators that return SKIPPED end IDLE (a deliberate difference from
     #: BT.CPP, where they stay RUNNING): their pre-conditions are evaluated again next time.
     _idle_when_skipped: ClassVar[bool] = False
+    #: Nodes that, while RUNNING, tick nothing but one running child (Sequence, Inverter...):
+    #: they are quiet when that child is (see ``_quiet``).
+    _forwards_quiet: ClassVar[bool] = False
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         self.name = name
@@ -202,6 +205,9 @@ class TreeNode:
                 self.status = result
                 if self._observers:
                     self._notify(prev, result)
+        if result is RUNNING and self._forwards_quiet:
+            child = self._quiet_source()
+            self._quiet = child is not None and child._quiet
         return result
 
     def _wrap(self, exc: Exception) -> NodeExecutionError:
@@ -233,6 +239,9 @@ class TreeNode:
                 self.reset_status()
         elif result is not self.status:
             self.set_status(result)
+        if result is RUNNING and self._forwards_quiet:
+            child = self._quiet_source()
+            self._quiet = conditions.while_ is None and child is not None and child._quiet
         return result
 
     def _check_pre_conditions(self, conditions: Conditions) -> NodeStatus | None:
@@ -322,6 +331,10 @@ class TreeNode:
             if parent is not None:
                 parent._child_woke(node._child_index)
             node = parent
+
+    def _quiet_source(self) -> TreeNode | None:
+        """For ``_forwards_quiet`` nodes: the one child this RUNNING node is waiting on."""
+        return None
 
     def _child_woke(self, index: int) -> None:
         """Called when child ``index`` stopped being quiet. Parents that skip quiet children

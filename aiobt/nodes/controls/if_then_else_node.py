@@ -4,10 +4,12 @@ from __future__ import annotations
 
 __all__ = ("IfThenElseNode",)
 
+from typing import ClassVar
+
 from ...errors import LogicError
 from ...status import NodeStatus
 from ..control_node import ControlNode
-from ..tree_node import NodeConfig
+from ..tree_node import NodeConfig, TreeNode
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
@@ -52,10 +54,16 @@ class IfThenElseNode(ControlNode):
     resets it, so it is ticked afresh.
     """
 
+    _forwards_quiet: ClassVar[bool] = True
+
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
         #: 0 while the condition decides, else the index of the chosen branch (1 or 2).
         self._branch = 0
+
+    def _quiet_source(self) -> TreeNode | None:
+        # The condition while it runs, then the chosen branch.
+        return self.children[self._branch] if self._branch < len(self.children) else None
 
     def tick(self) -> NodeStatus:
         children = self.children

@@ -10,7 +10,7 @@ from typing import ClassVar
 from ...errors import LogicError
 from ...status import NodeStatus
 from ..control_node import ControlNode
-from ..tree_node import NodeConfig
+from ..tree_node import NodeConfig, TreeNode
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
@@ -55,6 +55,8 @@ class SequenceNode(ControlNode):
 
     #: True for ``AsyncSequence``: yield (RUNNING plus a wake-up) after a synchronous success.
     asynch: ClassVar[bool] = False
+
+    _forwards_quiet: ClassVar[bool] = True
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
@@ -138,6 +140,9 @@ class SequenceNode(ControlNode):
         self._skipped = 0
         self.reset_children()
         return SKIPPED if all_skipped else SUCCESS
+
+    def _quiet_source(self) -> TreeNode | None:
+        return self.children[self._index] if self._index < len(self.children) else None
 
     def halt(self) -> None:
         self._index = 0

@@ -5,10 +5,12 @@ from __future__ import annotations
 
 __all__ = ("SequenceWithMemory",)
 
+from typing import ClassVar
+
 from ...errors import LogicError
 from ...status import NodeStatus
 from ..control_node import ControlNode
-from ..tree_node import NodeConfig
+from ..tree_node import NodeConfig, TreeNode
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
@@ -47,12 +49,17 @@ class SequenceWithMemory(ControlNode):
     child.
     """
 
+    _forwards_quiet: ClassVar[bool] = True
+
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
         #: The child to tick next; survives failures and halts, 0 after a completed run.
         self._index = 0
         #: Children skipped since the node last started from IDLE.
         self._skipped = 0
+
+    def _quiet_source(self) -> TreeNode | None:
+        return self.children[self._index] if self._index < len(self.children) else None
 
     def tick(self) -> NodeStatus:
         status = self.status

@@ -11,7 +11,7 @@ from ...errors import BlackboardError, LogicError
 from ...ports import PortsList, input_port
 from ...status import NodeStatus, is_active
 from ..control_node import ControlNode
-from ..tree_node import NodeConfig
+from ..tree_node import NodeConfig, TreeNode
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
@@ -66,6 +66,8 @@ class TryCatchNode(ControlNode):
         ),
     )
 
+    _forwards_quiet: ClassVar[bool] = True
+
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
         #: The try child to tick next. Invariant: 0 whenever the node is not RUNNING.
@@ -74,6 +76,11 @@ class TryCatchNode(ControlNode):
         self._skipped = 0
         #: True while the catch child runs.
         self._in_catch = False
+
+    def _quiet_source(self) -> TreeNode | None:
+        children = self.children
+        index = len(children) - 1 if self._in_catch else self._index
+        return children[index] if index < len(children) else None
 
     def tick(self) -> NodeStatus:
         children = self.children

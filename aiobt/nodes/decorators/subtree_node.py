@@ -10,7 +10,7 @@ from typing import ClassVar
 from ...ports import PortsList
 from ...status import NodeStatus, NodeType
 from ..decorator_node import DecoratorNode
-from ..tree_node import NodeConfig
+from ..tree_node import NodeConfig, TreeNode
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
@@ -42,11 +42,15 @@ class SubTreeNode(DecoratorNode):
     node_type: ClassVar[NodeType] = NodeType.SUBTREE
     # `_autoremap` is not a valid port name for users: the builder reads it itself.
     ports: ClassVar[PortsList] = ()
+    _forwards_quiet: ClassVar[bool] = True
 
     def __init__(self, name: str, config: NodeConfig, subtree_id: str = "") -> None:
         super().__init__(name, config)
         #: The ID of the <BehaviorTree> this node instantiates.
         self.subtree_id = subtree_id
+
+    def _quiet_source(self) -> TreeNode | None:
+        return self._child
 
     def tick(self) -> NodeStatus:
         if self.status is IDLE:
