@@ -16,10 +16,10 @@ from .timeout_node import _check_unsigned
 if TYPE_CHECKING:
     from ..._timers import TimerHandle
 
-IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
 SUCCESS = NodeStatus.SUCCESS
 FAILURE = NodeStatus.FAILURE
+SKIPPED = NodeStatus.SKIPPED
 
 DELAY_MSEC: Final = "delay_msec"
 
@@ -35,7 +35,7 @@ class DelayNode(DecoratorNode):
     - child SUCCESS or FAILURE -> the child is reset, the same status (the next start waits
       again);
     - child RUNNING -> RUNNING;
-    - child SKIPPED -> SKIPPED.
+    - child SKIPPED -> SKIPPED (the next start waits again).
 
     The node never fails by itself. ``delay_msec`` is read on every tick, used when the
     node starts: missing or unreadable -> error "Missing parameter [delay_msec] in
@@ -51,13 +51,13 @@ class DelayNode(DecoratorNode):
         delay_msec (int >= 0, required): tick the child after a few milliseconds.
 
     Halt: cancels the timer and halts the child if it is RUNNING; the next start waits the
-    full delay again. After SKIPPED the node ends IDLE (see ``DecoratorNode``) but its delay
-    stays over, as in BT.CPP (there the node stays RUNNING): a later tick ticks the child
-    at once. A parent's reset of the IDLE node (where BT.CPP would halt it) makes the next
-    start wait again.
+    full delay again.
 
     Differs from BT.CPP: the timer is a callback in the tree's timer heap on the event loop,
-    not a thread.
+    not a thread. A SKIPPED child ends the run: the node ends IDLE after SKIPPED (see
+    ``DecoratorNode``), so the next tick waits again. BT.CPP keeps the node RUNNING with its
+    delay over until a parent halts it: at the root, RUNNING, SKIPPED, SKIPPED... where aiobt
+    gives RUNNING, SKIPPED, RUNNING, SKIPPED.
     """
 
     ports: ClassVar[PortsList] = (
@@ -91,17 +91,34 @@ class DelayNode(DecoratorNode):
                 self.set_status(RUNNING)
             self._timer = context.call_later(msec / 1000.0, self._on_delay)
         if not self._complete:
+            # Waiting on the timer: ticking again changes nothing until it fires.
+            self._quiet = self._may_be_quiet()
             return RUNNING
-        result = self.child.execute_tick()
+        child = self.child
+        result = child.execute_tick()
+        if result is RUNNING:
+            self._quiet = child._quiet and self._may_be_quiet()
+            return RUNNING
+        self._quiet = False
         if result is SUCCESS or result is FAILURE:
             self._started = False
             self.reset_child()
+        elif result is SKIPPED:
+            # The node ends IDLE (see DecoratorNode): no parent will halt it, so the run
+            # ends here; the next tick waits again.
+            self._started = False
         return result
+
+    def _may_be_quiet(self) -> bool:
+        # A `_while` is evaluated on every tick, so such a node must always be ticked.
+        conditions = self._conditions
+        return conditions is None or conditions.while_ is None
 
     def _on_delay(self) -> None:
         """Timer callback, in the tree's timer task."""
         self._timer = None
         self._complete = True
+        self._wake()  # quiet parents (Parallel) must tick this node again
         self.emit_wake_up()
 
     def _cancel_timer(self) -> None:
@@ -112,14 +129,6 @@ class DelayNode(DecoratorNode):
 
     def halt(self) -> None:
         self._started = False
+        self._quiet = False
         self._cancel_timer()
         super().halt()
-
-    def reset_status(self) -> None:
-        if self.status is IDLE:
-            # Only a parent resets an IDLE node, where BT.CPP (whose node stayed RUNNING
-            # after returning SKIPPED) would halt it: drop what that halt drops.
-            self._started = False
-            self._cancel_timer()
-        else:
-            super().reset_status()

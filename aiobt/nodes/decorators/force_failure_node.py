@@ -4,8 +4,11 @@ from __future__ import annotations
 
 __all__ = ("ForceFailureNode",)
 
+from typing import ClassVar
+
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
+from ..tree_node import TreeNode
 
 RUNNING = NodeStatus.RUNNING
 SUCCESS = NodeStatus.SUCCESS
@@ -32,6 +35,9 @@ class ForceFailureNode(DecoratorNode):
     Halt: halts the child if it is RUNNING and resets it.
     """
 
+    #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
+    _forwards_quiet: ClassVar[bool] = True
+
     def tick(self) -> NodeStatus:
         if self.status is not RUNNING:
             self.set_status(RUNNING)
@@ -40,3 +46,9 @@ class ForceFailureNode(DecoratorNode):
             self.reset_child()
             return FAILURE
         return result
+
+    def _quiet_source(self) -> TreeNode | None:
+        # Forwards the quiet state of a RUNNING child only (a reset child may keep a stale
+        # flag from before its halt).
+        child = self._child
+        return child if child is not None and child.status is RUNNING else None

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 __all__ = ("InverterNode",)
 
+from typing import ClassVar
+
 from ...errors import LogicError
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
+from ..tree_node import TreeNode
 
 RUNNING = NodeStatus.RUNNING
 SUCCESS = NodeStatus.SUCCESS
@@ -36,6 +39,9 @@ class InverterNode(DecoratorNode):
     Halt: halts the child if it is RUNNING and resets it.
     """
 
+    #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
+    _forwards_quiet: ClassVar[bool] = True
+
     def tick(self) -> NodeStatus:
         if self.status is not RUNNING:
             self.set_status(RUNNING)
@@ -50,3 +56,9 @@ class InverterNode(DecoratorNode):
         if result is RUNNING or result is SKIPPED:
             return result
         raise LogicError(f"[{self.name}]: A children should not return IDLE")
+
+    def _quiet_source(self) -> TreeNode | None:
+        # Forwards the quiet state of a RUNNING child only (a reset child may keep a stale
+        # flag from before its halt).
+        child = self._child
+        return child if child is not None and child.status is RUNNING else None

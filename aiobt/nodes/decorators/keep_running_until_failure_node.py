@@ -5,8 +5,11 @@ from __future__ import annotations
 
 __all__ = ("KeepRunningUntilFailureNode",)
 
+from typing import ClassVar
+
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
+from ..tree_node import TreeNode
 
 RUNNING = NodeStatus.RUNNING
 SUCCESS = NodeStatus.SUCCESS
@@ -33,6 +36,9 @@ class KeepRunningUntilFailureNode(DecoratorNode):
     Halt: halts the child if it is RUNNING and resets it.
     """
 
+    #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
+    _forwards_quiet: ClassVar[bool] = True
+
     def tick(self) -> NodeStatus:
         if self.status is not RUNNING:
             self.set_status(RUNNING)
@@ -43,3 +49,9 @@ class KeepRunningUntilFailureNode(DecoratorNode):
         if result is SUCCESS:
             self.reset_child()
         return RUNNING
+
+    def _quiet_source(self) -> TreeNode | None:
+        # Forwards the quiet state of a RUNNING child only (a reset child may keep a stale
+        # flag from before its halt).
+        child = self._child
+        return child if child is not None and child.status is RUNNING else None

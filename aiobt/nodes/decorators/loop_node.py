@@ -67,10 +67,11 @@ class LoopNode(DecoratorNode):
         value (T, output): the value popped for the current iteration.
 
     Halt: halts the child if it is RUNNING and resets it; the next start copies the literal
-    queue again (or reads the entry again). After SKIPPED (``if_empty="SKIPPED"``) the node
-    ends IDLE (see ``DecoratorNode``) but keeps its run, as BT.CPP keeps it (there the node
-    stays RUNNING): a later tick pops from the same queue; a parent's reset of the IDLE
-    node (where BT.CPP would halt it) ends the run.
+    queue again (or reads the entry again).
+
+    Differs from BT.CPP: after ``if_empty="SKIPPED"`` the node ends IDLE (see
+    ``DecoratorNode``), so the next tick starts a new run (a literal queue is copied
+    afresh); BT.CPP stays RUNNING and returns SKIPPED again until a parent halts it.
     """
 
     #: The XML ID, for messages (set on each concrete class).
@@ -123,10 +124,6 @@ class LoopNode(DecoratorNode):
         self._if_empty: NodeStatus | None = None
         #: The queue popped by the current run (None before its first read).
         self._current: deque[object] | None = None
-        # Invariant: True from the first tick of a run until it ends (SUCCESS, FAILURE,
-        # halt, or a parent's reset after SKIPPED). BT.CPP starts a run when it finds the
-        # node IDLE, but here a node that returned SKIPPED is IDLE and still in its run.
-        self._started = False
         #: The child returned RUNNING on the last tick: tick it again without popping.
         self._child_running = False
 
@@ -174,8 +171,7 @@ class LoopNode(DecoratorNode):
 
     def tick(self) -> NodeStatus:
         child_running = self._child_running
-        if not self._started:
-            self._started = True
+        if self.status is IDLE:  # a new run
             child_running = self._child_running = False
             static = self._static
             self._current = None if static is None else deque(static)
@@ -190,8 +186,6 @@ class LoopNode(DecoratorNode):
                     result = self._read_if_empty()
                 if result is IDLE:
                     self.set_status(IDLE)  # raises the "not allowed to set IDLE" error
-                if result is not RUNNING and (result is not SKIPPED or self.status is IDLE):
-                    self._started = False  # the run ends (BT.CPP: the node is reset or IDLE)
                 return result
             value = current.popleft()
             if self._value_key is not None:
@@ -208,23 +202,12 @@ class LoopNode(DecoratorNode):
             return RUNNING
         if result is FAILURE:
             self.reset_child()
-            self._started = False
             return FAILURE
         return RUNNING
 
     def halt(self) -> None:
-        self._started = False
         self._child_running = False
         super().halt()
-
-    def reset_status(self) -> None:
-        if self.status is IDLE:
-            # Only a parent resets an IDLE node, where BT.CPP (whose node stayed RUNNING
-            # after returning SKIPPED) would halt it: drop what that halt drops.
-            self._started = False
-            self._child_running = False
-        else:
-            super().reset_status()
 
 
 class LoopIntNode(LoopNode):

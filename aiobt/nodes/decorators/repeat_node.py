@@ -31,7 +31,7 @@ class RepeatNode(DecoratorNode):
       -> SUCCESS (count back to 0);
     - child FAILURE -> the child is reset, FAILURE (count back to 0);
     - child RUNNING -> RUNNING;
-    - child SKIPPED -> the child is reset, SKIPPED;
+    - child SKIPPED -> the child is reset, SKIPPED (count back to 0);
     - child IDLE -> error "[NAME]: A children should not return IDLE";
     - ``num_cycles="-1"`` repeats forever; ``0`` or less than -1 -> SUCCESS without
       ticking the child;
@@ -49,9 +49,9 @@ class RepeatNode(DecoratorNode):
 
     Halt: the count goes back to 0; the child is halted if it is RUNNING and reset.
 
-    After SKIPPED the node ends IDLE (see ``DecoratorNode``) but keeps its count, as
-    BT.CPP keeps it (there the node stays RUNNING): a later tick continues the same run. A
-    parent's reset of the IDLE node (where BT.CPP would halt it) sets the count back to 0.
+    Differs from BT.CPP: a SKIPPED child also sets the count back to 0. The node ends
+    IDLE after SKIPPED (see ``DecoratorNode``), its run is over, and the next tick starts a
+    new one; BT.CPP keeps the count, and the node RUNNING, until a parent halts it.
     """
 
     ports: ClassVar[PortsList] = (
@@ -98,6 +98,7 @@ class RepeatNode(DecoratorNode):
             elif result is RUNNING:
                 return RUNNING
             elif result is SKIPPED:
+                self._count = 0  # the node ends IDLE: the run is over
                 self.reset_child()
                 return SKIPPED
             else:
@@ -108,11 +109,3 @@ class RepeatNode(DecoratorNode):
     def halt(self) -> None:
         self._count = 0
         super().halt()
-
-    def reset_status(self) -> None:
-        if self.status is IDLE:
-            # Only a parent resets an IDLE node, where BT.CPP (whose node stayed RUNNING
-            # after returning SKIPPED) would halt it: drop what that halt drops.
-            self._count = 0
-        else:
-            super().reset_status()

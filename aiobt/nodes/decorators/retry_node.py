@@ -31,7 +31,7 @@ class RetryNode(DecoratorNode):
       a child that had been RUNNING is started again in the same tick; after the last
       attempt -> FAILURE (attempts back to 0);
     - child RUNNING -> RUNNING;
-    - child SKIPPED -> the child is reset, SKIPPED;
+    - child SKIPPED -> the child is reset, SKIPPED (attempts back to 0);
     - child IDLE -> error "[NAME]: A children should not return IDLE";
     - ``num_attempts="-1"`` retries forever; ``0`` or less than -1 -> FAILURE without
       ticking the child;
@@ -51,9 +51,9 @@ class RetryNode(DecoratorNode):
 
     Halt: the attempts go back to 0; the child is halted if it is RUNNING and reset.
 
-    After SKIPPED the node ends IDLE (see ``DecoratorNode``) but keeps its attempts, as
-    BT.CPP keeps it (there the node stays RUNNING): a later tick continues the same run. A
-    parent's reset of the IDLE node (where BT.CPP would halt it) sets the attempts back to 0.
+    Differs from BT.CPP: a SKIPPED child also sets the attempts back to 0. The node ends
+    IDLE after SKIPPED (see ``DecoratorNode``), its run is over, and the next tick starts a
+    new one; BT.CPP keeps the attempts, and the node RUNNING, until a parent halts it.
     """
 
     ports: ClassVar[PortsList] = (
@@ -107,6 +107,7 @@ class RetryNode(DecoratorNode):
             elif result is RUNNING:
                 return RUNNING
             elif result is SKIPPED:
+                self._tries = 0  # the node ends IDLE: the run is over
                 self.reset_child()
                 return SKIPPED
             else:
@@ -117,11 +118,3 @@ class RetryNode(DecoratorNode):
     def halt(self) -> None:
         self._tries = 0
         super().halt()
-
-    def reset_status(self) -> None:
-        if self.status is IDLE:
-            # Only a parent resets an IDLE node, where BT.CPP (whose node stayed RUNNING
-            # after returning SKIPPED) would halt it: drop what that halt drops.
-            self._tries = 0
-        else:
-            super().reset_status()

@@ -10,7 +10,7 @@ from ...errors import BlackboardError
 from ...ports import PortsList, input_port
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
-from ..tree_node import NodeConfig
+from ..tree_node import NodeConfig, TreeNode
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
@@ -53,6 +53,9 @@ class RunOnceNode(DecoratorNode):
     is kept, by halts and by ``halt_tree()`` alike: nothing re-arms the node (as in BT.CPP).
     """
 
+    #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
+    _forwards_quiet: ClassVar[bool] = True
+
     ports: ClassVar[PortsList] = (
         input_port(
             THEN_SKIP,
@@ -83,3 +86,9 @@ class RunOnceNode(DecoratorNode):
             self._returned = result
             self.reset_child()
         return result
+
+    def _quiet_source(self) -> TreeNode | None:
+        # Forwards the quiet state of a RUNNING child only (a reset child may keep a stale
+        # flag from before its halt).
+        child = self._child
+        return child if child is not None and child.status is RUNNING else None

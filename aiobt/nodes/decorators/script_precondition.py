@@ -13,9 +13,10 @@ from ...ports import PortsList, blackboard_key, input_port
 from ...script import parse_script, to_bool
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
-from ..tree_node import NodeConfig
+from ..tree_node import NodeConfig, TreeNode
 
 IDLE = NodeStatus.IDLE
+RUNNING = NodeStatus.RUNNING
 SUCCESS = NodeStatus.SUCCESS
 FAILURE = NodeStatus.FAILURE
 SKIPPED = NodeStatus.SKIPPED
@@ -42,7 +43,7 @@ class PreconditionNode(DecoratorNode):
     - child SUCCESS or FAILURE -> the child is reset, the same status; the next tick
       evaluates ``if`` again;
     - child RUNNING -> RUNNING;
-    - child SKIPPED -> SKIPPED; the child still counts as started (as in BT.CPP).
+    - child SKIPPED -> SKIPPED; the next tick evaluates ``if`` again.
 
     ``if`` is parsed when the tree is created: a syntax error or a missing ``if`` ("Missing
     parameter [if] in Precondition") fails the load. ``if="{key}"`` takes the script from
@@ -61,13 +62,16 @@ class PreconditionNode(DecoratorNode):
         else (NodeStatus, default FAILURE): what to return when ``if`` is false.
 
     Halt: halts the child if it is RUNNING and resets it; ``if`` is evaluated again on the
-    next tick. A parent's reset of the node while it is IDLE after SKIPPED (where BT.CPP
-    would halt it) does the same.
+    next tick.
 
-    Differs from BT.CPP: the halt clears the "child started" state, so ``if`` is evaluated
-    on the next tick. BT.CPP keeps it, so after a halt the next activation ticks the child
-    without checking ``if``.
+    Differs from BT.CPP: a halt while the child was running clears the "child started"
+    state, so ``if`` is evaluated on the next tick; BT.CPP keeps it, and the next activation
+    ticks the child without checking ``if``. A SKIPPED child clears it too (the node ends
+    IDLE after SKIPPED, see ``DecoratorNode``, so its run is over); BT.CPP keeps it.
     """
+
+    #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
+    _forwards_quiet: ClassVar[bool] = True
 
     # `else` is declared without a type on purpose: BT.CPP gives enum-typed ports no string
     # converter, so a bad literal such as else="MAYBE" fails when the node is ticked, not
@@ -137,16 +141,16 @@ class PreconditionNode(DecoratorNode):
         if result is SUCCESS or result is FAILURE:
             self.reset_child()
             self._child_running = False
+        elif result is SKIPPED:
+            self._child_running = False  # the node ends IDLE: the run is over
         return result
 
     def halt(self) -> None:
         self._child_running = False
         super().halt()
 
-    def reset_status(self) -> None:
-        if self.status is IDLE:
-            # Only a parent resets an IDLE node, where BT.CPP (whose node stayed RUNNING
-            # after returning SKIPPED) would halt it: treat it as that halt.
-            self._child_running = False
-        else:
-            super().reset_status()
+    def _quiet_source(self) -> TreeNode | None:
+        # Forwards the quiet state of a RUNNING child only (a reset child may keep a stale
+        # flag from before its halt).
+        child = self._child
+        return child if child is not None and child.status is RUNNING else None

@@ -11,7 +11,7 @@ from ...errors import BlackboardError, PortError, TreeStateError
 from ...ports import PortsList, blackboard_key, input_port
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
-from ..tree_node import NodeConfig
+from ..tree_node import NodeConfig, TreeNode
 
 if TYPE_CHECKING:
     from ..._timers import TimerHandle
@@ -49,7 +49,7 @@ class TimeoutNode(DecoratorNode):
     - child SUCCESS or FAILURE -> the timer is cancelled, the child is reset, the same
       status;
     - child RUNNING -> RUNNING;
-    - child SKIPPED -> SKIPPED (the timer stays armed, as in BT.CPP).
+    - child SKIPPED -> the timer is cancelled, SKIPPED.
 
     At the deadline, on the event loop and not inside a tick: if the child is RUNNING it is
     halted (a coroutine child's task is cancelled; the tree awaits its cleanup, then runs
@@ -71,13 +71,17 @@ class TimeoutNode(DecoratorNode):
             is still running.
 
     Halt: cancels the timer and halts the child if it is RUNNING; the next start arms a
-    new timer. After SKIPPED the node ends IDLE (see ``DecoratorNode``) but keeps its
-    timer, as BT.CPP keeps it (there the node stays RUNNING); a parent's reset of the IDLE
-    node (where BT.CPP would halt it) cancels the timer.
+    new timer.
 
     Differs from BT.CPP: the timer is a callback in the tree's timer heap on the event loop,
-    not a thread; an idle tree full of armed Timeouts uses no CPU.
+    not a thread; an idle tree full of armed Timeouts uses no CPU. A SKIPPED child cancels
+    the timer: the node ends IDLE after SKIPPED (see ``DecoratorNode``), so its run is over
+    and the next tick arms a new deadline. BT.CPP leaves the timer armed and the node
+    RUNNING until a parent halts it.
     """
+
+    #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
+    _forwards_quiet: ClassVar[bool] = True
 
     ports: ClassVar[PortsList] = (
         input_port(
@@ -122,6 +126,11 @@ class TimeoutNode(DecoratorNode):
             self._started = False
             self._cancel_timer()
             self.reset_child()
+        elif result is SKIPPED:
+            # The node ends IDLE (see DecoratorNode): no parent will halt it, so the run
+            # ends here, and its timer with it.
+            self._started = False
+            self._cancel_timer()
         return result
 
     def _on_deadline(self) -> None:
@@ -131,6 +140,7 @@ class TimeoutNode(DecoratorNode):
         if child is not None and child.status is RUNNING:
             self._child_halted = True
             self.reset_child()
+            self._wake()  # quiet parents (Parallel) must tick this node again
             self.emit_wake_up()
 
     def _cancel_timer(self) -> None:
@@ -144,11 +154,8 @@ class TimeoutNode(DecoratorNode):
         self._cancel_timer()
         super().halt()
 
-    def reset_status(self) -> None:
-        if self.status is IDLE:
-            # Only a parent resets an IDLE node, where BT.CPP (whose node stayed RUNNING
-            # after returning SKIPPED) would halt it: drop what that halt drops.
-            self._started = False
-            self._cancel_timer()
-        else:
-            super().reset_status()
+    def _quiet_source(self) -> TreeNode | None:
+        # Forwards the quiet state of a RUNNING child only (a reset child may keep a stale
+        # flag from before its halt).
+        child = self._child
+        return child if child is not None and child.status is RUNNING else None

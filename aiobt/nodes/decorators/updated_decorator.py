@@ -11,7 +11,7 @@ from ...errors import LogicError
 from ...ports import PortsList, blackboard_key, input_port
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
-from ..tree_node import NodeConfig
+from ..tree_node import NodeConfig, TreeNode
 
 RUNNING = NodeStatus.RUNNING
 SKIPPED = NodeStatus.SKIPPED
@@ -49,6 +49,9 @@ class EntryUpdatedDecorator(DecoratorNode):
     Differs from BT.CPP: ``entry="{=}"`` checks the entry ``entry`` (BT.CPP: the key "=").
     """
 
+    #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
+    _forwards_quiet: ClassVar[bool] = True
+
     ports: ClassVar[PortsList] = (input_port(ENTRY, description="Entry to check"),)
     #: What a tick returns when the entry was not updated.
     if_not_updated: ClassVar[NodeStatus] = SKIPPED
@@ -84,6 +87,12 @@ class EntryUpdatedDecorator(DecoratorNode):
         self._still_running = False
         super().halt()
 
+    def _quiet_source(self) -> TreeNode | None:
+        # Forwards the quiet state of a RUNNING child only (a reset child may keep a stale
+        # flag from before its halt).
+        child = self._child
+        return child if child is not None and child.status is RUNNING else None
+
 
 class SkipUnlessUpdatedNode(EntryUpdatedDecorator):
     """``SkipUnlessUpdated``: an :class:`EntryUpdatedDecorator` that returns SKIPPED when
@@ -94,7 +103,7 @@ class SkipUnlessUpdatedNode(EntryUpdatedDecorator):
 
 class WaitValueUpdateNode(EntryUpdatedDecorator):
     """``WaitValueUpdate``: an :class:`EntryUpdatedDecorator` that returns RUNNING (waits)
-    when the entry was not updated. Nothing wakes the tree when the entry is written:
-    ``tick_while_running(sleep)`` polls it, or call ``tree.emit_wake_up()`` after writing."""
+    when the entry was not updated. A write from outside a tick (``bb.set`` in another
+    task) wakes the tree, so ``tree.run()`` ticks again at once."""
 
     if_not_updated = RUNNING

@@ -18,6 +18,7 @@ __all__ = (
     "Leaves",
     "Recorder",
     "ScriptedAction",
+    "RunStep",
     "ScriptedCondition",
     "Step",
     "run_aiobt",
@@ -47,6 +48,8 @@ Kind = Literal["action", "condition"]
 LeafSpecs = Mapping[str, tuple[Kind, Sequence[NodeStatus]]]
 #: A step: "e" tick_exactly_once, "o" tick_once, "w" tick_while_running, "h" halt_tree.
 Step = Literal["e", "o", "w", "h"]
+#: A step of run_aiobt / run_oracle: a Step, or ("set", key, value) on the root blackboard.
+RunStep = Step | tuple[str, str, object]
 #: Per leaf instance name: its counters ("starts", "runs", "halts" or "ticks").
 Counters = dict[str, dict[str, int]]
 
@@ -189,19 +192,22 @@ async def statuses(tree: Any, count: int, step: Step = "e") -> list[NodeStatus]:
 
 
 async def run_aiobt(
-    xml: str, specs: LeafSpecs, steps: Sequence[Step]
+    xml: str, specs: LeafSpecs, steps: Sequence[RunStep]
 ) -> tuple[list[str], Counters]:
     """Run ``steps`` on aiobt: the status names of the tick steps ("error: ..." ends the
-    run), and the counters of every scripted leaf that was called."""
+    run), and the counters of every scripted leaf that was called, taken after the last
+    step (before the tree's scope closes)."""
     factory = aiobt.BehaviorTreeFactory()
     leaves = Leaves(factory)
     leaves.register(specs)
     tree = factory.create_tree_from_text(xml)
     results: list[str] = []
     async with tree:
-        for step in steps:
-            try:
-                if step == "h":
+        try:
+            for step in steps:
+                if isinstance(step, tuple):
+                    tree.root_blackboard().set(step[1], step[2])
+                elif step == "h":
                     await tree.halt_tree()
                 elif step == "e":
                     results.append((await tree.tick_exactly_once()).name)
@@ -209,13 +215,14 @@ async def run_aiobt(
                     results.append((await tree.tick_once()).name)
                 else:
                     results.append((await tree.tick_while_running()).name)
-            except aiobt.NodeExecutionError as exc:
-                results.append(f"error: {exc.original_message}")
-                break
-    return results, leaves.counters()
+        except aiobt.NodeExecutionError as exc:
+            results.append(f"error: {exc.original_message}")
+        # Before the scope closes: leaving it halts what still runs.
+        counters = leaves.counters()
+    return results, counters
 
 
-def run_oracle(xml: str, specs: LeafSpecs, steps: Sequence[Step]) -> tuple[list[str], Counters]:
+def run_oracle(xml: str, specs: LeafSpecs, steps: Sequence[RunStep]) -> tuple[list[str], Counters]:
     """Run ``steps`` on BehaviorTree.CPP 4.8.2 (behaviortreepy) with the same scripted
     leaves; same result shape as :func:`run_aiobt`."""
     import behaviortreepy as bt
@@ -261,9 +268,11 @@ def run_oracle(xml: str, specs: LeafSpecs, steps: Sequence[Step]) -> tuple[list[
             factory.register_simple_condition(type_id, tick)
     tree = factory.create_tree_from_text(xml)
     results: list[str] = []
-    for step in steps:
-        try:
-            if step == "h":
+    try:
+        for step in steps:
+            if isinstance(step, tuple):
+                _oracle_set(tree.root_blackboard(), step[1], step[2])
+            elif step == "h":
                 tree.halt_tree()
             elif step == "e":
                 results.append(tree.tick_exactly_once().name)
@@ -271,7 +280,18 @@ def run_oracle(xml: str, specs: LeafSpecs, steps: Sequence[Step]) -> tuple[list[
                 results.append(tree.tick_once().name)
             else:
                 results.append(tree.tick_while_running().name)
-        except RuntimeError as exc:
-            results.append(f"error: {exc}")
-            break
-    return results, dict(sorted(counters.items()))
+    except RuntimeError as exc:
+        results.append(f"error: {exc}")
+    # A copy, taken now: destroying the tree halts what still runs (more halts counted).
+    return results, {name: dict(values) for name, values in sorted(counters.items())}
+
+
+def _oracle_set(bb: Any, key: str, value: object) -> None:
+    if isinstance(value, bool):
+        bb.set_bool(key, value)
+    elif isinstance(value, int):
+        bb.set_int(key, value)
+    elif isinstance(value, float):
+        bb.set_double(key, value)
+    else:
+        bb.set_string(key, str(value))

@@ -96,5 +96,8 @@ async def test_inverter_child_returning_idle_is_an_error() -> None:
     factory.register_node_type("Idle", _ReturnsIdle)
     tree = factory.create_tree_from_text(wrap('<Inverter name="inv"><Idle/></Inverter>'))
     async with tree:
-        with pytest.raises(aiobt.NodeExecutionError, match=r"\[inv\]: A children should not return IDLE|not allowed to set manually"):
+        with pytest.raises(
+            aiobt.NodeExecutionError,
+            match=r"\[inv\]: A children should not return IDLE|not allowed to set manually",
+        ):
             await tree.tick_exactly_once()

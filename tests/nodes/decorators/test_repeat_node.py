@@ -167,8 +167,8 @@ async def test_repeat_skipped_child_is_reset_and_repeat_skips() -> None:
     assert leaves.counters() == {}
 
 
-async def test_repeat_skipped_then_continued_at_the_root() -> None:
-    """Root Repeat: cycle, skip, cycle, cycle -> the count survives the SKIPPED tick."""
+async def test_repeat_skipped_child_ends_the_run_at_the_root() -> None:
+    """Differs from BT.CPP (which keeps the count): cycle, skip, then three new cycles."""
     factory = aiobt.BehaviorTreeFactory()
     leaves = Leaves(factory)
     leaves.condition("C", SUCCESS)
@@ -180,16 +180,14 @@ async def test_repeat_skipped_then_continued_at_the_root() -> None:
     async with tree:
         assert await tree.tick_exactly_once() is RUNNING  # count 1
         bb.set("s", True)
-        assert await tree.tick_exactly_once() is SKIPPED
+        assert await tree.tick_exactly_once() is SKIPPED  # the run ends: count 0
         bb.set("s", False)
-        assert await tree.tick_exactly_once() is RUNNING  # count 2
-        assert await tree.tick_exactly_once() is SUCCESS  # count 3
-    assert leaves["c"].counters() == {"ticks": 3}
+        assert await statuses(tree, 3) == [RUNNING, RUNNING, SUCCESS]
+    assert leaves["c"].counters() == {"ticks": 4}
 
 
-async def test_repeat_parent_reset_after_skipped_clears_the_count() -> None:
-    """Where BT.CPP's parent halts the (still RUNNING) Repeat, aiobt's parent resets the
-    IDLE one: the next run counts from 0."""
+async def test_repeat_skipped_in_a_sequence_next_run_counts_from_zero() -> None:
+    """Here BT.CPP agrees: its Sequence halts the (still RUNNING) Repeat when it completes."""
     factory = aiobt.BehaviorTreeFactory()
     leaves = Leaves(factory)
     leaves.condition("C", SUCCESS)
@@ -198,7 +196,7 @@ async def test_repeat_parent_reset_after_skipped_clears_the_count() -> None:
     tree = factory.create_tree_from_text(
         wrap(
             '<Sequence><Repeat num_cycles="2"><C name="c" _skipIf="s"/></Repeat>'
-            '<AlwaysSuccess/></Sequence>'
+            "<AlwaysSuccess/></Sequence>"
         ),
         bb,
     )
@@ -236,9 +234,7 @@ class _ReturnsIdle(ConditionNode):
 async def test_repeat_child_returning_idle_is_an_error() -> None:
     factory = aiobt.BehaviorTreeFactory()
     factory.register_node_type("Idle", _ReturnsIdle)
-    tree = factory.create_tree_from_text(
-        wrap('<Repeat name="r" num_cycles="2"><Idle/></Repeat>')
-    )
+    tree = factory.create_tree_from_text(wrap('<Repeat name="r" num_cycles="2"><Idle/></Repeat>'))
     async with tree:
         with pytest.raises(
             aiobt.NodeExecutionError,
