@@ -355,10 +355,23 @@ class Blackboard:
         Raises:
             BlackboardError: the value breaks the entry's type lock.
         """
-        if key[:1] == "@":
+        entry = self._storage.get(key)
+        if entry is not None:
+            declared = entry.type
+            # Fast path, the declared type itself: every rule below ends in a plain store.
+            if declared is type(value) and (
+                declared is not int or INT64_MIN <= value <= INT64_MAX  # type: ignore[operator]
+            ):
+                entry.value = value
+                entry.sequence_id += 1
+                if self._watchers:
+                    self._notify()
+                return
+        elif key[:1] == "@":
             self.root().set(key[1:], value)
             return
-        entry = self.get_entry(key)
+        else:
+            entry = self._find(key)
         if entry is None:
             declared = None if isinstance(value, str) else type(value)
             entry = self.create_entry(key, declared)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 __all__ = ("CompiledScript", "parse_script", "to_bool", "validate_script")
 
+import functools
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Protocol, cast, runtime_checkable
 
@@ -50,10 +51,18 @@ class CompiledScript(Protocol):
 def parse_script(code: str) -> CompiledScript:
     """Parse and compile ``code`` once.
 
+    The compiled script keeps no state between calls, so the same text gives the same object
+    (a tree with a thousand ``_skipIf="false"`` compiles it once).
+
     Raises:
         ScriptSyntaxError: the script does not parse ("Empty Script", "Invalid token '%'",
             "expected ')' (got ';')", ...), with the column and a caret line.
     """
+    return _compiled(code)
+
+
+@functools.lru_cache(maxsize=1024)
+def _compiled(code: str) -> CompiledScript:
     program = parse_program(code)
     function: Any = compile_program(program)
     function.source = code

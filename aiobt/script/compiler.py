@@ -1,6 +1,6 @@
 """Compiles a parse tree into a Python function, through the ``ast`` module.
 
-The generated function is straight-line code over local temporaries (``_t0 = ...``): every
+The generated function is straight-line code over local temporaries (``_v1 = ...``): every
 operator of the script becomes a statement or two, so the Python AST stays shallow whatever
 the script (a 30,000-term ``1+1+...`` is a flat list of statements, built by a loop). Each
 operator is emitted as an inline fast path for the common operand types, guarded by exact
@@ -22,9 +22,11 @@ from __future__ import annotations
 __all__ = ("INLINE_LIMIT", "compile_program")
 
 import ast
+import bisect
 import gc
 import itertools
 import linecache
+import weakref
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -132,6 +134,9 @@ _HELPERS: Final[dict[str, object]] = {
 }
 
 
+_RELEASED: Final = object()
+
+
 @dataclass(slots=True)
 class _Val:
     """A compiled value: a local variable or a constant, with what is known about it."""
@@ -144,6 +149,8 @@ class _Val:
     def ref(self) -> ast.expr:
         if self.name is not None:
             return ast.Name(self.name, ast.Load())
+        if self.value is _RELEASED:
+            raise AssertionError("a released value was used: this is a bug in aiobt")
         return ast.Constant(self.value)
 
 
@@ -288,7 +295,7 @@ class _Compiler:
         for value in values:
             if value.name is not None and value.name.startswith("_v"):
                 self._free.append(value.name)
-                value.name = None  # a released value must not be used again
+                value.name, value.value = None, _RELEASED  # must not be used again
 
     def _emit(self, *stmts: ast.stmt) -> None:
         self._body.extend(stmts)
@@ -312,14 +319,7 @@ class _Compiler:
             self._bound = saved
 
     def _line_of(self, pos: int) -> int:
-        lo, hi = 0, len(self._line_starts)
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if self._line_starts[mid] <= pos:
-                lo = mid
-            else:
-                hi = mid
-        return lo + 1
+        return bisect.bisect_right(self._line_starts, pos)
 
     def _entry_name(self, key: str) -> str:
         name = self._entry_names.get(key)
@@ -942,4 +942,6 @@ def compile_program(program: Program) -> Callable[..., Any]:
     function.__name__ = function.__qualname__ = f"<aiobt script {_short(program.source)!r}>"
     lines = program.source.splitlines(keepends=True) or [""]
     linecache.cache[filename] = (len(program.source), None, lines, filename)
+    # Scripts re-parsed at run time (code read from the blackboard) must not pile up here.
+    weakref.finalize(function, linecache.cache.pop, filename, None)
     return function  # type: ignore[no-any-return]

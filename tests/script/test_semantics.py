@@ -473,6 +473,10 @@ class TestCompiledObject:
         assert len(script.program.statements) == 1
         assert isinstance(script, CompiledScript)
 
+    def test_same_text_compiles_once(self) -> None:
+        assert parse_script("a := 1; a + 1") is parse_script("a := 1; a + 1")
+        assert parse_script("a := 1; a + 1") is not parse_script("a := 1;  a + 1")
+
     def test_generated_code_sees_only_the_helpers(self) -> None:
         script: Any = parse_script("__import__ := 'os'; open := __import__ .. 'x'; eval")
         assert script.__globals__["__builtins__"] == {}
