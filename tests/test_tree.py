@@ -334,3 +334,14 @@ async def test_waiting_on_tasks_does_not_poll_even_with_a_sleep() -> None:
     root.tick = counting_tick  # type: ignore[method-assign]
     assert await tree.tick_while_running(sleep=0.001) is SUCCESS
     assert len(ticks) == 2  # 0.2 s at a 1 ms poll would be ~200 ticks
+
+
+class ReturnsIdle(aiobt.SyncActionNode):
+    def tick(self) -> NodeStatus:
+        return IDLE
+
+
+async def test_root_leaf_returning_idle_is_an_error_not_a_hang() -> None:
+    tree = make("<ReturnsIdle/>", ReturnsIdle=ReturnsIdle)
+    with anyio.fail_after(5), pytest.raises(aiobt.LogicError, match="not allowed to set"):
+        await tree.tick_while_running()

@@ -194,12 +194,12 @@ class TreeNode:
         except Exception as exc:
             raise self._wrap(exc) from exc
         prev = self.status
-        if result is not prev:
+        if result is not prev or result is IDLE:
             if result is SKIPPED:
                 if self._idle_when_skipped and prev is not IDLE:
                     self.reset_status()
             elif result is IDLE:
-                self.set_status(result)  # raises the LogicError
+                self.set_status(result)  # raises the LogicError, even when already IDLE
             else:
                 # set_status inlined: this is the hottest line of the runtime.
                 self.status = result
@@ -237,7 +237,7 @@ class TreeNode:
         if result is SKIPPED:
             if self._idle_when_skipped and self.status is not IDLE:
                 self.reset_status()
-        elif result is not self.status:
+        elif result is not self.status or result is IDLE:
             self.set_status(result)
         if result is RUNNING and self._forwards_quiet:
             child = self._quiet_source()
