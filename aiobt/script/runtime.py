@@ -42,7 +42,7 @@ from collections.abc import Mapping
 from enum import IntEnum
 from typing import Final
 
-from aiobt.blackboard import EMPTY, Blackboard, Entry, copy_into, type_name
+from aiobt.blackboard import EMPTY, Blackboard, Entry, copy_into, is_strongly_typed, type_name
 from aiobt.convert import INT64_MAX, INT64_MIN, MAX_EXACT_INT, number_to_string, parse_double_prefix
 from aiobt.errors import BlackboardError, ScriptError
 
@@ -402,7 +402,7 @@ def assign(
     if value is EMPTY:
         raise _not_initialized("right", op)
     current = entry.value
-    if current is EMPTY and entry.type is None:
+    if current is EMPTY and not is_strongly_typed(entry.type):
         entry.value = value
     elif isinstance(value, str) and not isinstance(current, str):
         converter = entry.converter

@@ -380,6 +380,24 @@ class TestBlackboardValues:
         run(code, bb)
         assert bb.get("x") == stored
 
+    @pytest.mark.parametrize("declared", [None, object, Any])
+    def test_generic_empty_entry_takes_a_string(self, declared: object) -> None:
+        bb = Blackboard.create()
+        bb.create_entry("x", declared)
+        run("x := '12'", bb)
+        assert bb.get("x") == "12"
+
+    def test_custom_typed_empty_entry_refuses_a_string(self) -> None:
+        class Pose:
+            pass
+
+        bb = Blackboard.create()
+        bb.create_entry("p", Pose)
+        with pytest.raises(ScriptError, match=r"The right operand is a string, can't convert"):
+            run("p := 'x'", bb)
+        run("p := 1", bb)  # any value fills an empty entry
+        assert bb.get("p") == 1
+
     def test_typed_entry_with_converter_rejects_bad_text(self) -> None:
         bb = Blackboard.create()
         bb.create_entry("x", int)
