@@ -30,8 +30,7 @@ from ._helpers import (
 
 bt = pytest.importorskip("behaviortreepy")
 
-# The anyio marker at collection time lets pytest combine backends with parametrize.
-pytestmark = [pytest.mark.anyio, pytest.mark.oracle]
+pytestmark = pytest.mark.oracle
 
 Outcome = tuple[list[str], Counters]
 

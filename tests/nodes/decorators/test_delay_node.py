@@ -14,9 +14,6 @@ from aiobt.nodes.decorators import DelayNode
 from ._helpers import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Leaves, Recorder, statuses, wrap
 from ._timing import anyio_backend, check_duration, virtual_time
 
-# The anyio marker at collection time lets pytest combine backends with parametrize.
-pytestmark = pytest.mark.anyio
-
 __all__ = ("anyio_backend", "virtual_time")  # the fixtures this module uses
 
 
@@ -35,7 +32,7 @@ def _delay(tree: Any) -> DelayNode:
 
 
 async def test_delay_first_tick_is_running_without_ticking_the_child() -> None:
-    tree, leaves = _make('<Delay delay_msec="50"><C name="c"/></Delay>')
+    tree, leaves = _make('<Delay delay_msec="1000"><C name="c"/></Delay>')
     recorder = Recorder(tree)
     async with tree:
         assert await statuses(tree, 3) == [RUNNING, RUNNING, RUNNING]
@@ -87,7 +84,8 @@ async def test_delay_passes_the_child_through_once_the_delay_is_over(final: Node
 
 
 async def test_delay_halt_cancels_the_timer_and_restarts_in_full(virtual_time: bool) -> None:
-    tree, leaves = _make('<Delay delay_msec="50"><C name="c"/></Delay>')
+    # The halt comes 170 ms before the timer: margin for asyncio's real clock.
+    tree, leaves = _make('<Delay delay_msec="200"><C name="c"/></Delay>')
     node = _delay(tree)
     async with tree:
         assert await tree.tick_exactly_once() is RUNNING
@@ -97,11 +95,11 @@ async def test_delay_halt_cancels_the_timer_and_restarts_in_full(virtual_time: b
         await tree.halt_tree()
         assert timer.cancelled
         assert node._timer is None
-        await anyio.sleep(0.1)
+        await anyio.sleep(0.3)
         assert tree._context.wake_flag is False  # the cancelled timer never fired
         restart = anyio.current_time()
         assert await tree.tick_while_running(sleep=None) is SUCCESS
-    check_duration(anyio.current_time() - restart, 0.05, virtual_time)
+    check_duration(anyio.current_time() - restart, 0.2, virtual_time)
     assert leaves["c"].counters() == {"ticks": 1}
 
 

@@ -10,9 +10,6 @@ from aiobt.nodes.leaf import ConditionNode
 
 from ._helpers import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Leaves, Recorder, statuses, wrap
 
-# The anyio marker at collection time lets pytest combine backends with parametrize.
-pytestmark = pytest.mark.anyio
-
 
 @pytest.mark.parametrize(
     ("child", "expected"),

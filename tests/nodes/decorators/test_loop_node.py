@@ -13,9 +13,6 @@ from aiobt.blackboard import EMPTY
 
 from ._helpers import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Leaves, Recorder, statuses, wrap
 
-# The anyio marker at collection time lets pytest combine backends with parametrize.
-pytestmark = pytest.mark.anyio
-
 
 def _make(body: str, bb: Blackboard | None = None, *returns: NodeStatus) -> tuple[Any, Leaves]:
     factory = aiobt.BehaviorTreeFactory()

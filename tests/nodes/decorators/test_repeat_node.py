@@ -23,9 +23,6 @@ from ._helpers import (
     wrap,
 )
 
-# The anyio marker at collection time lets pytest combine backends with parametrize.
-pytestmark = pytest.mark.anyio
-
 
 def _tree(factory: aiobt.BehaviorTreeFactory, cycles: str, child: str = '<C name="c"/>') -> Any:
     return factory.create_tree_from_text(wrap(f'<Repeat num_cycles="{cycles}">{child}</Repeat>'))

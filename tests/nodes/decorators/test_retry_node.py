@@ -12,9 +12,6 @@ from aiobt.nodes.leaf import ConditionNode
 
 from ._helpers import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Leaves, Step, statuses, wrap
 
-# The anyio marker at collection time lets pytest combine backends with parametrize.
-pytestmark = pytest.mark.anyio
-
 
 def _tree(factory: aiobt.BehaviorTreeFactory, attempts: str, child: str = '<C name="c"/>') -> Any:
     return factory.create_tree_from_text(

@@ -9,9 +9,6 @@ from aiobt import NodeStatus
 
 from ._helpers import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Leaves, Recorder, statuses, wrap
 
-# The anyio marker at collection time lets pytest combine backends with parametrize.
-pytestmark = pytest.mark.anyio
-
 
 @pytest.mark.parametrize(
     ("then_skip", "child", "expected"),

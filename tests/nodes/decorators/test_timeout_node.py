@@ -15,9 +15,6 @@ from aiobt.nodes.decorators import TimeoutNode
 from ._helpers import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Leaves, Recorder, statuses, wrap
 from ._timing import anyio_backend, check_duration, virtual_time
 
-# The anyio marker at collection time lets pytest combine backends with parametrize.
-pytestmark = pytest.mark.anyio
-
 __all__ = ("anyio_backend", "virtual_time")  # the fixtures this module uses
 
 
@@ -36,7 +33,7 @@ def _timeout(tree: Any) -> TimeoutNode:
 
 
 async def test_timeout_child_finishing_in_time_cancels_the_timer() -> None:
-    tree, leaves = _make('<Timeout msec="50"><A name="a"/></Timeout>', None, RUNNING, SUCCESS)
+    tree, leaves = _make('<Timeout msec="1000"><A name="a"/></Timeout>', None, RUNNING, SUCCESS)
     node = _timeout(tree)
     async with tree:
         assert await tree.tick_exactly_once() is RUNNING
@@ -160,7 +157,8 @@ async def test_timeout_zero_is_a_pass_through_without_timer() -> None:
 async def test_timeout_halt_cancels_the_timer_and_the_next_start_rearms(
     virtual_time: bool,
 ) -> None:
-    tree, leaves = _make('<Timeout msec="50"><A name="a"/></Timeout>')
+    # The halt comes 170 ms before the deadline: margin for asyncio's real clock.
+    tree, leaves = _make('<Timeout msec="200"><A name="a"/></Timeout>')
     node = _timeout(tree)
     async with tree:
         assert await tree.tick_exactly_once() is RUNNING
@@ -171,24 +169,25 @@ async def test_timeout_halt_cancels_the_timer_and_the_next_start_rearms(
         assert timer.cancelled
         assert node._timer is None
         assert leaves["a"].counters()["halts"] == 1
-        await anyio.sleep(0.1)
+        await anyio.sleep(0.3)
         assert tree._context.wake_flag is False
         restart = anyio.current_time()
         assert await tree.tick_while_running(sleep=None) is FAILURE
-    check_duration(anyio.current_time() - restart, 0.05, virtual_time)
+    check_duration(anyio.current_time() - restart, 0.2, virtual_time)
     assert leaves["a"].counters() == {"starts": 2, "runs": 0, "halts": 2}
 
 
 async def test_timeout_each_run_gets_its_own_deadline(virtual_time: bool) -> None:
-    """A run that ends in time does not shorten the next one."""
-    tree, _ = _make('<Timeout msec="50"><A name="a"/></Timeout>', None, RUNNING, SUCCESS, RUNNING)
+    """A run that ends in time does not shorten the next one. (100 ms of margin between
+    the end of the first run and its deadline, for asyncio's real clock.)"""
+    tree, _ = _make('<Timeout msec="200"><A name="a"/></Timeout>', None, RUNNING, SUCCESS, RUNNING)
     async with tree:
         assert await tree.tick_exactly_once() is RUNNING
-        await anyio.sleep(0.04)
+        await anyio.sleep(0.1)
         assert await tree.tick_exactly_once() is SUCCESS
         start = anyio.current_time()
         assert await tree.tick_while_running(sleep=None) is FAILURE
-    check_duration(anyio.current_time() - start, 0.05, virtual_time)
+    check_duration(anyio.current_time() - start, 0.2, virtual_time)
 
 
 async def test_timeout_skipped_child_cancels_the_timer(virtual_time: bool) -> None:
@@ -293,3 +292,56 @@ async def test_timeout_over_a_pending_coroutine_is_quiet_and_its_deadline_wakes_
         with anyio.fail_after(5):
             assert await tree.tick_while_running(sleep=None) is FAILURE
     check_duration(anyio.current_time() - start, 0.03, virtual_time)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="shared runtime: Tree._tick_root ticks and returns without waiting for a settle() "
+    "that the timer task is still draining, so the Timeout's FAILURE is returned while the "
+    "halted child's cleanup still runs (with an _onHalted queued behind it, it does wait)",
+)
+@pytest.mark.parametrize("anyio_backend", ["asyncio", "trio"])
+async def test_timeout_failure_comes_after_the_halted_childs_cleanup() -> None:
+    events: list[str] = []
+    factory = aiobt.BehaviorTreeFactory()
+
+    async def work(node: Any) -> NodeStatus:
+        try:
+            await anyio.sleep(10)
+        finally:
+            with anyio.CancelScope(shield=True):
+                await anyio.sleep(0.02)
+            events.append("cleaned")
+        return SUCCESS
+
+    factory.register_simple_action("Work", work)
+    tree = factory.create_tree_from_text(wrap('<Timeout msec="20"><Work/></Timeout>'))
+    async with tree:
+        assert await tree.tick_while_running(sleep=None) is FAILURE
+        assert events == ["cleaned"]
+
+
+@pytest.mark.parametrize("anyio_backend", ["asyncio", "trio"])
+async def test_timeout_a_thousand_coroutine_children_wait_without_cpu() -> None:
+    """1,000 Timeouts over pending coroutine actions: the tree waits for wake-ups only."""
+    factory = aiobt.BehaviorTreeFactory()
+
+    async def work(node: Any) -> NodeStatus:
+        await anyio.sleep(60)
+        return SUCCESS
+
+    factory.register_simple_action("Work", work)
+    body = "".join('<Timeout msec="60000"><Work/></Timeout>' for _ in range(1000))
+    tree = factory.create_tree_from_text(
+        wrap(f'<Parallel success_count="-1" failure_count="1">{body}</Parallel>')
+    )
+    async with tree, anyio.create_task_group() as group:
+        assert await tree.tick_exactly_once() is RUNNING
+        group.start_soon(tree.tick_while_running, None)
+        await anyio.sleep(0.05)  # let the 1,000 tasks start and the tree wait
+        # Measured over the wait only: the halt that ends the test costs CPU of its own.
+        cpu = time.process_time()
+        await anyio.sleep(0.3)
+        used = time.process_time() - cpu
+        group.cancel_scope.cancel()
+    assert used < 0.05

@@ -11,9 +11,6 @@ from aiobt import Blackboard
 
 from ._helpers import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Leaves, statuses, wrap
 
-# The anyio marker at collection time lets pytest combine backends with parametrize.
-pytestmark = pytest.mark.anyio
-
 
 def _make(body: str, bb: Blackboard | None = None) -> tuple[Any, Leaves]:
     factory = aiobt.BehaviorTreeFactory()
