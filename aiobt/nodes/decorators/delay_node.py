@@ -7,7 +7,7 @@ __all__ = ("DelayNode",)
 from typing import TYPE_CHECKING, ClassVar, Final
 
 from ...errors import BlackboardError, TreeStateError
-from ...ports import PortsList, input_port
+from ...ports import PortsList, blackboard_key, input_port
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
 from ..tree_node import NodeConfig
@@ -67,6 +67,10 @@ class DelayNode(DecoratorNode):
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
         _check_unsigned(config, DELAY_MSEC)
+        raw = config.input_ports.get(DELAY_MSEC)
+        #: The port once read, when it is a literal (it cannot change); else None.
+        self._msec: int | None = None
+        self._msec_fixed = raw is not None and blackboard_key(DELAY_MSEC, raw) is None
         #: A run is in progress: its timer was armed by its first tick.
         self._started = False
         #: The timer of the current run has fired.
@@ -74,13 +78,21 @@ class DelayNode(DecoratorNode):
         # Invariant: not None only while a run is in progress and waiting.
         self._timer: TimerHandle | None = None
 
-    def tick(self) -> NodeStatus:
+    def _read_msec(self) -> int:
         try:
             msec: int = self.get_input(DELAY_MSEC)
         except BlackboardError:
             msec = -1
         if msec < 0:
             raise BlackboardError(f"Missing parameter [{DELAY_MSEC}] in DelayNode", DELAY_MSEC)
+        if self._msec_fixed:
+            self._msec = msec
+        return msec
+
+    def tick(self) -> NodeStatus:
+        msec = self._msec
+        if msec is None:
+            msec = self._read_msec()
         if not self._started:
             context = self._context
             if context is None:
@@ -102,7 +114,7 @@ class DelayNode(DecoratorNode):
         self._quiet = False
         if result is SUCCESS or result is FAILURE:
             self._started = False
-            self.reset_child()
+            child.reset_status()  # completed: nothing to halt
         elif result is SKIPPED:
             # The node ends IDLE (see DecoratorNode): no parent will halt it, so the run
             # ends here; the next tick waits again.

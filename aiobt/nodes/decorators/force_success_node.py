@@ -41,9 +41,10 @@ class ForceSuccessNode(DecoratorNode):
     def tick(self) -> NodeStatus:
         if self.status is not RUNNING:
             self.set_status(RUNNING)
-        result = self.child.execute_tick()
+        child = self.child
+        result = child.execute_tick()
         if result is SUCCESS or result is FAILURE:
-            self.reset_child()
+            child.reset_status()  # completed: nothing to halt
             return SUCCESS
         return result
 

@@ -48,10 +48,10 @@ class InverterNode(DecoratorNode):
         child = self.child
         result = child.execute_tick()
         if result is SUCCESS:
-            self.reset_child()
+            child.reset_status()  # completed: nothing to halt
             return FAILURE
         if result is FAILURE:
-            self.reset_child()
+            child.reset_status()  # completed: nothing to halt
             return SUCCESS
         if result is RUNNING or result is SKIPPED:
             return result

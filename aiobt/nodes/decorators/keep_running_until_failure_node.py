@@ -42,12 +42,13 @@ class KeepRunningUntilFailureNode(DecoratorNode):
     def tick(self) -> NodeStatus:
         if self.status is not RUNNING:
             self.set_status(RUNNING)
-        result = self.child.execute_tick()
+        child = self.child
+        result = child.execute_tick()
         if result is FAILURE:
-            self.reset_child()
+            child.reset_status()  # completed: nothing to halt
             return FAILURE
         if result is SUCCESS:
-            self.reset_child()
+            child.reset_status()  # completed: nothing to halt
         return RUNNING
 
     def _quiet_source(self) -> TreeNode | None:

@@ -192,16 +192,17 @@ class LoopNode(DecoratorNode):
                 self.set_output(VALUE, value)
         if self.status is IDLE:
             self.set_status(RUNNING)
-        result = self.child.execute_tick()
+        child = self.child
+        result = child.execute_tick()
         if result is RUNNING:
             self._child_running = True
             return RUNNING
         self._child_running = False
         if result is SUCCESS:
-            self.reset_child()
+            child.reset_status()  # completed: nothing to halt
             return RUNNING
         if result is FAILURE:
-            self.reset_child()
+            child.reset_status()  # completed: nothing to halt
             return FAILURE
         return RUNNING
 

@@ -7,7 +7,7 @@ __all__ = ("RepeatNode",)
 from typing import ClassVar, Final
 
 from ...errors import BlackboardError, LogicError
-from ...ports import PortsList, input_port
+from ...ports import PortsList, blackboard_key, input_port
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
 from ..tree_node import NodeConfig
@@ -67,14 +67,26 @@ class RepeatNode(DecoratorNode):
         super().__init__(name, config)
         #: Successful cycles in the current run. 0 between runs.
         self._count = 0
+        raw = config.input_ports.get(NUM_CYCLES)
+        #: `num_cycles` once read, when it is a literal (it cannot change); else None.
+        self._cycles: int | None = None
+        self._cycles_fixed = raw is not None and blackboard_key(NUM_CYCLES, raw) is None
 
-    def tick(self) -> NodeStatus:
+    def _read_cycles(self) -> int:
         try:
             cycles: int = self.get_input(NUM_CYCLES)
         except BlackboardError:
             raise BlackboardError(
                 f"Missing parameter [{NUM_CYCLES}] in RepeatNode", NUM_CYCLES
             ) from None
+        if self._cycles_fixed:
+            self._cycles = cycles
+        return cycles
+
+    def tick(self) -> NodeStatus:
+        cycles = self._cycles
+        if cycles is None:
+            cycles = self._read_cycles()
         loop = self._count < cycles or cycles == -1
         if self.status is not RUNNING:
             self.set_status(RUNNING)
@@ -85,7 +97,7 @@ class RepeatNode(DecoratorNode):
             if result is SUCCESS:
                 self._count += 1
                 loop = self._count < cycles or cycles == -1
-                self.reset_child()
+                child.reset_status()  # completed: nothing to halt
                 context = self._context
                 if loop and previous is IDLE and context is not None:
                     # Yield between two synchronous cycles, so the tree stays interruptible.
@@ -93,7 +105,7 @@ class RepeatNode(DecoratorNode):
                     return RUNNING
             elif result is FAILURE:
                 self._count = 0
-                self.reset_child()
+                child.reset_status()  # completed: nothing to halt
                 return FAILURE
             elif result is RUNNING:
                 return RUNNING

@@ -7,7 +7,7 @@ __all__ = ("RetryNode",)
 from typing import ClassVar, Final
 
 from ...errors import BlackboardError, LogicError
-from ...ports import PortsList, input_port
+from ...ports import PortsList, blackboard_key, input_port
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
 from ..tree_node import NodeConfig
@@ -69,14 +69,27 @@ class RetryNode(DecoratorNode):
         super().__init__(name, config)
         #: Failed attempts in the current run. 0 between runs.
         self._tries = 0
+        raw = config.input_ports.get(NUM_ATTEMPTS)
+        #: `num_attempts` once read, when it is a literal (it cannot change); else None.
+        self._attempts: int | None = None
+        self._attempts_fixed = raw is not None and blackboard_key(NUM_ATTEMPTS, raw) is None
 
-    def tick(self) -> NodeStatus:
+    def _read_attempts(self) -> int:
         try:
             attempts: int = self.get_input(NUM_ATTEMPTS)
         except BlackboardError:
             raise BlackboardError(
                 f"Missing parameter [{NUM_ATTEMPTS}] in RetryNode", NUM_ATTEMPTS
             ) from None
+        if self._attempts_fixed:
+            self._attempts = attempts
+        return attempts
+
+    def tick(self) -> NodeStatus:
+        attempts = self._attempts
+        fixed = attempts is not None
+        if attempts is None:
+            attempts = self._read_attempts()
         loop = self._tries < attempts or attempts == -1
         if self.status is not RUNNING:
             self.set_status(RUNNING)
@@ -86,19 +99,20 @@ class RetryNode(DecoratorNode):
             result = child.execute_tick()
             if result is SUCCESS:
                 self._tries = 0
-                self.reset_child()
+                child.reset_status()  # completed: nothing to halt
                 return SUCCESS
             if result is FAILURE:
                 self._tries += 1
-                # Refreshed: a child may have changed it. A failed read keeps the value read
-                # at the start of the tick, as in BT.CPP (contextlib.suppress would cost a
-                # call on this path).
-                try:  # noqa: SIM105
-                    attempts = self.get_input(NUM_ATTEMPTS)
-                except BlackboardError:
-                    pass
+                if not fixed:
+                    # Refreshed: a child may have changed it. A failed read keeps the value
+                    # read at the start of the tick, as in BT.CPP (contextlib.suppress would
+                    # cost a call on this path).
+                    try:  # noqa: SIM105
+                        attempts = self.get_input(NUM_ATTEMPTS)
+                    except BlackboardError:
+                        pass
                 loop = self._tries < attempts or attempts == -1
-                self.reset_child()
+                child.reset_status()  # completed: nothing to halt
                 context = self._context
                 if loop and previous is IDLE and context is not None:
                     # Yield between two synchronous attempts, so the tree stays interruptible.

@@ -81,10 +81,11 @@ class RunOnceNode(DecoratorNode):
             return SKIPPED if skip else returned
         if self.status is not RUNNING:
             self.set_status(RUNNING)
-        result = self.child.execute_tick()
+        child = self.child
+        result = child.execute_tick()
         if result is SUCCESS or result is FAILURE:
             self._returned = result
-            self.reset_child()
+            child.reset_status()  # completed: nothing to halt
         return result
 
     def _quiet_source(self) -> TreeNode | None:

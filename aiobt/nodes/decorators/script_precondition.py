@@ -137,9 +137,10 @@ class PreconditionNode(DecoratorNode):
                     self.set_status(IDLE)  # raises the "not allowed to set IDLE" error
                 return else_status
             self._child_running = True
-        result = self.child.execute_tick()
+        child = self.child
+        result = child.execute_tick()
         if result is SUCCESS or result is FAILURE:
-            self.reset_child()
+            child.reset_status()  # completed: nothing to halt
             self._child_running = False
         elif result is SKIPPED:
             self._child_running = False  # the node ends IDLE: the run is over

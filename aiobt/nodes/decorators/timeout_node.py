@@ -94,6 +94,10 @@ class TimeoutNode(DecoratorNode):
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
         _check_unsigned(config, MSEC)
+        raw = config.input_ports.get(MSEC)
+        #: The port once read, when it is a literal (it cannot change); else None.
+        self._msec: int | None = None
+        self._msec_fixed = raw is not None and blackboard_key(MSEC, raw) is None
         #: A run is in progress: the deadline (if any) was armed by its first tick.
         self._started = False
         #: Set by the timer callback after it halted the child; the next tick fails.
@@ -101,13 +105,21 @@ class TimeoutNode(DecoratorNode):
         # Invariant: not None only while a run is in progress and its deadline has not passed.
         self._timer: TimerHandle | None = None
 
-    def tick(self) -> NodeStatus:
+    def _read_msec(self) -> int:
         try:
             msec: int = self.get_input(MSEC)
         except BlackboardError:
             msec = -1
         if msec < 0:
             raise BlackboardError(f"Missing parameter [{MSEC}] in TimeoutNode", MSEC)
+        if self._msec_fixed:
+            self._msec = msec
+        return msec
+
+    def tick(self) -> NodeStatus:
+        msec = self._msec
+        if msec is None:
+            msec = self._read_msec()
         if not self._started:
             self._started = True
             if self.status is not RUNNING:
@@ -121,11 +133,13 @@ class TimeoutNode(DecoratorNode):
         if self._child_halted:
             self._started = False
             return FAILURE
-        result = self.child.execute_tick()
+        child = self.child
+        result = child.execute_tick()
         if result is SUCCESS or result is FAILURE:
             self._started = False
-            self._cancel_timer()
-            self.reset_child()
+            if self._timer is not None:
+                self._cancel_timer()
+            child.reset_status()  # completed: nothing to halt
         elif result is SKIPPED:
             # The node ends IDLE (see DecoratorNode): no parent will halt it, so the run
             # ends here, and its timer with it.
