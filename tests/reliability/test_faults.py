@@ -1,0 +1,524 @@
+"""Faulty actions and scripts, each with a defined outcome, on asyncio and trio.
+
+* an action that raises -> ``NodeExecutionError`` naming the node's full path, the original
+  exception as ``__cause__``; the rest of the tree halted first (cleanups, ``_onHalted``);
+* an action that catches the cancellation and keeps awaiting -> ``HaltTimeoutError`` after the
+  halt timeout; what then happens to that task differs by backend (see below);
+* an action that blocks the event loop for 100 ms -> the tree completes; everything else on
+  the loop, timers included, is late by that much;
+* an ``_onHalted`` script that fails -> ``NodeExecutionError`` naming that node, raised after
+  every other node was halted and every other ``_onHalted`` ran.
+
+After each, the tree's tasks are cancelled and reaped: on asyncio no task started during the
+test is left in ``asyncio.all_tasks()``; on trio the nursery's exit proves it.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import time
+from typing import Any
+
+import anyio
+import anyio.abc
+import anyio.lowlevel
+import pytest
+
+import aiobt
+from aiobt import NodeStatus
+
+from ._support import TaskSnapshot, on_asyncio, wrap
+
+RUNNING = NodeStatus.RUNNING
+SUCCESS = NodeStatus.SUCCESS
+FAILURE = NodeStatus.FAILURE
+IDLE = NodeStatus.IDLE
+
+HALT_TIMEOUT = 0.2
+
+
+class Log:
+    """What the actions did, in order."""
+
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+
+    def add(self, line: str) -> None:
+        self.lines.append(line)
+
+
+def make_factory(log: Log) -> aiobt.BehaviorTreeFactory:
+    """A factory with ``Long`` (sleeps forever, logs its cleanup), ``Boom`` (raises after a
+    checkpoint), ``BoomNow`` (raises before its first suspension), ``SyncBoom`` (a ``def``
+    that raises) and ``BadCleanup`` (raises from its cleanup when halted)."""
+    factory = aiobt.BehaviorTreeFactory(halt_timeout=HALT_TIMEOUT)
+
+    async def long(node: Any) -> bool:
+        try:
+            await anyio.sleep_forever()
+        finally:
+            log.add(f"cleanup {node.name}")
+        return True
+
+    async def boom(node: Any) -> bool:
+        await anyio.sleep(0.005)
+        raise ValueError(f"boom in {node.name}")
+
+    async def boom_now(node: Any) -> bool:
+        if node.name:
+            raise ValueError(f"boom in {node.name}")
+        await anyio.lowlevel.checkpoint()
+        return True
+
+    def sync_boom(node: Any) -> bool:
+        raise ValueError(f"boom in {node.name}")
+
+    async def bad_cleanup(node: Any) -> bool:
+        try:
+            await anyio.sleep_forever()
+        finally:
+            raise ValueError(f"cleanup of {node.name} failed")
+
+    factory.register_simple_action("Long", long)
+    factory.register_simple_action("Boom", boom)
+    factory.register_simple_action("BoomNow", boom_now)
+    factory.register_simple_action("SyncBoom", sync_boom)
+    factory.register_simple_action("BadCleanup", bad_cleanup)
+    return factory
+
+
+def all_idle(tree: aiobt.Tree) -> bool:
+    return all(node.status is IDLE for node in tree.iter_nodes())
+
+
+def entries(tree: aiobt.Tree) -> dict[str, object]:
+    """Every blackboard entry of every (sub)tree, ``path/key`` for subtrees."""
+    result: dict[str, object] = {}
+    for info in tree.subtrees:
+        prefix = f"{info.instance_name}/" if info.instance_name else ""
+        for key in info.blackboard.get_keys():
+            if key in info.blackboard:
+                result[prefix + key] = info.blackboard.get(key)
+    return result
+
+
+# --------------------------------------------------------------------------------------------
+# An action that raises
+
+_RAISING_TREE = """
+<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Parallel>
+      <Long name="long" _onHalted="long_halted := 1"/>
+      <Sequence><Long name="inner" _onHalted="inner_halted := 1"/></Sequence>
+      <Sleep name="timer" msec="60000" _onHalted="timer_halted := 1"/>
+      <SubTree ID="Sub" name="sub"/>
+    </Parallel>
+  </BehaviorTree>
+  <BehaviorTree ID="Sub">
+    <Sequence><Sleep msec="10"/><{leaf} name="bad"/></Sequence>
+  </BehaviorTree>
+</root>
+"""
+
+
+@pytest.mark.parametrize("leaf", ["Boom", "BoomNow", "SyncBoom"])
+@pytest.mark.parametrize("driver", ["tick_while_running", "tick_once"])
+async def test_action_that_raises(leaf: str, driver: str) -> None:
+    log = Log()
+    tree = make_factory(log).create_tree_from_text(_RAISING_TREE.format(leaf=leaf))
+    snapshot = TaskSnapshot()
+    with anyio.fail_after(5), pytest.raises(aiobt.NodeExecutionError) as info:
+        if driver == "tick_while_running":
+            await tree.tick_while_running(sleep=None)
+        else:
+            async with tree:
+                while await tree.tick_once() is RUNNING:  # noqa: ASYNC110 - polling on purpose
+                    await anyio.sleep(0.001)
+    await snapshot.assert_none_left()
+    error = info.value
+    assert error.node_path == "sub/bad"
+    assert error.registration_id == leaf
+    assert error.node_name == "bad"
+    assert str(error) == f"Exception in node 'sub/bad' [{leaf}]: boom in bad"
+    assert isinstance(error.__cause__, ValueError)
+    assert str(error.__cause__) == "boom in bad"
+    # The rest of the tree was halted before the error left: cleanups, then _onHalted.
+    assert sorted(log.lines) == ["cleanup inner", "cleanup long"]
+    assert entries(tree) == {"long_halted": 1, "inner_halted": 1, "timer_halted": 1}
+    assert all_idle(tree)
+
+
+async def test_action_whose_cleanup_raises() -> None:
+    """The cleanup's exception becomes a ``NodeExecutionError`` naming that node, raised by the
+    halt once every other node was halted and its ``_onHalted`` run."""
+    log = Log()
+    tree = make_factory(log).create_tree_from_text(
+        wrap(
+            '<Parallel><BadCleanup name="bad" _onHalted="bad_halted := 1"/>'
+            '<Long name="long" _onHalted="long_halted := 1"/></Parallel>'
+        )
+    )
+    snapshot = TaskSnapshot()
+    async with tree:
+        assert await tree.tick_once() is RUNNING
+        await anyio.sleep(0.01)
+        with pytest.raises(aiobt.NodeExecutionError) as info:
+            await tree.halt_tree()
+        assert all_idle(tree)
+    await snapshot.assert_none_left()
+    assert info.value.node_path == "bad"
+    assert isinstance(info.value.__cause__, ValueError)
+    assert log.lines == ["cleanup long"]
+    # Every _onHalted ran, the failing node's too (after its failed cleanup).
+    assert entries(tree) == {"bad_halted": 1, "long_halted": 1}
+
+
+# --------------------------------------------------------------------------------------------
+# An action that ignores cancellation
+
+
+class Stubborn:
+    """An action that catches every cancellation and keeps awaiting until ``release``."""
+
+    def __init__(self, factory: aiobt.BehaviorTreeFactory, log: Log) -> None:
+        self.release = anyio.Event()
+        self.ended = anyio.Event()
+        self.swallowed = 0
+
+        async def stubborn(node: Any) -> bool:
+            try:
+                while not self.release.is_set():
+                    try:
+                        await anyio.sleep(0.01)
+                    except anyio.get_cancelled_exc_class():  # noqa: PERF203 - the fault
+                        self.swallowed += 1
+                log.add("stubborn gave up")
+                return True
+            finally:
+                self.ended.set()
+
+        factory.register_simple_action("Stubborn", stubborn)
+
+    async def release_after(self, seconds: float) -> None:
+        await anyio.sleep(seconds)
+        self.release.set()
+
+
+_STUBBORN_TREE = wrap(
+    '<Parallel><Long name="long" _onHalted="long_halted := 1"/>'
+    '<Stubborn name="stubborn" _onHalted="stubborn_halted := 1"/></Parallel>'
+)
+
+
+async def test_stubborn_action_halt_raises_halt_timeout_error() -> None:
+    log = Log()
+    factory = make_factory(log)
+    stubborn = Stubborn(factory, log)
+    tree = factory.create_tree_from_text(_STUBBORN_TREE)
+    snapshot = TaskSnapshot()
+    async with anyio.create_task_group() as group:
+        group.start_soon(stubborn.release_after, 3.0)  # the safety valve; never reached
+        async with tree:
+            assert await tree.tick_once() is RUNNING
+            await anyio.sleep(0.02)
+            started = time.monotonic()
+            with pytest.raises(aiobt.HaltTimeoutError) as info:
+                await tree.halt_tree()
+            took = time.monotonic() - started
+            # Within the halt timeout (plus scheduling slack): no hang.
+            assert HALT_TIMEOUT <= took < HALT_TIMEOUT + 0.5
+            assert "'stubborn' [Stubborn]" in str(info.value)
+            assert f"halt timeout of {HALT_TIMEOUT:g} s" in str(info.value)
+            # The other node was halted and cleaned up; both _onHalted ran, the stubborn
+            # node's after its timeout expired.
+            assert log.lines == ["cleanup long"]
+            assert entries(tree) == {"long_halted": 1, "stubborn_halted": 1}
+            assert all_idle(tree)
+            assert stubborn.swallowed >= 1
+            assert not stubborn.ended.is_set()
+            if not on_asyncio():
+                # trio: the task is in the tree's nursery, which cannot close before it ends.
+                stubborn.release.set()
+        exited = time.monotonic()
+        if on_asyncio():
+            # asyncio: leaving the scope cancels the task once more, waits one more halt
+            # timeout, then abandons it: it keeps running on the loop, outside the tree.
+            assert exited - started < 3 * HALT_TIMEOUT + 0.5
+            assert not stubborn.ended.is_set()
+            assert len(snapshot.new()) == 2  # the stubborn task and the safety valve
+            stubborn.release.set()
+            await stubborn.ended.wait()
+        group.cancel_scope.cancel()
+    await snapshot.assert_none_left()
+    assert log.lines == ["cleanup long", "stubborn gave up"]
+
+
+async def test_stubborn_action_exit_raises_halt_timeout_error() -> None:
+    """Leaving ``async with tree`` halts what still runs, and raises ``HaltTimeoutError`` for
+    the stubborn task. asyncio: after the halt timeout and one more for the reaping, the task
+    abandoned on the loop; trio: only once the task ended (the nursery waits for it)."""
+    log = Log()
+    factory = make_factory(log)
+    stubborn = Stubborn(factory, log)
+    tree = factory.create_tree_from_text(_STUBBORN_TREE)
+    snapshot = TaskSnapshot()
+    valve = 1.0
+    async with anyio.create_task_group() as group:
+        group.start_soon(stubborn.release_after, valve)
+        with pytest.raises(aiobt.HaltTimeoutError, match=r"'stubborn' \[Stubborn\]"):
+            async with tree:
+                assert await tree.tick_once() is RUNNING
+                await anyio.sleep(0.02)
+                started = time.monotonic()
+        took = time.monotonic() - started
+        assert log.lines[0] == "cleanup long"
+        assert entries(tree) == {"long_halted": 1, "stubborn_halted": 1}
+        assert all_idle(tree)
+        if on_asyncio():
+            assert took < 2 * HALT_TIMEOUT + 0.5
+            assert not stubborn.ended.is_set()
+        else:
+            assert took >= valve - 0.1
+            assert stubborn.ended.is_set()
+        stubborn.release.set()
+        await stubborn.ended.wait()
+        group.cancel_scope.cancel()
+    await snapshot.assert_none_left()
+
+
+async def _exit_time_with_stubborn_task(valve: float) -> float:
+    """Seconds from leaving ``async with tree`` (a stubborn task running) to being out;
+    ``valve``: when the task is finally let go (so that the test itself cannot hang)."""
+    log = Log()
+    factory = make_factory(log)
+    stubborn = Stubborn(factory, log)
+    tree = factory.create_tree_from_text(wrap('<Stubborn name="stubborn"/>'))
+    async with anyio.create_task_group() as group:
+        group.start_soon(stubborn.release_after, valve)
+        try:
+            async with tree:
+                assert await tree.tick_once() is RUNNING
+                await anyio.sleep(0.02)
+                started = time.monotonic()
+        except aiobt.HaltTimeoutError:
+            pass
+        took = time.monotonic() - started
+        stubborn.release.set()
+        await stubborn.ended.wait()
+        group.cancel_scope.cancel()
+    return took
+
+
+@pytest.mark.parametrize(
+    "anyio_backend",
+    [
+        pytest.param(("asyncio", {"debug": True}), id="asyncio"),
+        pytest.param(
+            ("trio", {}),
+            id="trio",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="trio: a task in the tree's nursery cannot be abandoned, so leaving "
+                "`async with tree` waits as long as an action refuses its cancellation",
+            ),
+        ),
+    ],
+)
+async def test_leaving_the_scope_does_not_hang_on_a_stubborn_task(anyio_backend: Any) -> None:
+    """Bounded by about twice the halt timeout, whatever the action does."""
+    took = await _exit_time_with_stubborn_task(valve=1.0)
+    assert took < 2 * HALT_TIMEOUT + 0.5
+
+
+async def test_cancelled_tick_with_a_stubborn_action_lets_the_cancellation_through() -> None:
+    """Cancelling ``tick_while_running`` halts the tree; the halt timeout is then not raised:
+    the cancellation wins, and reaches the caller."""
+    log = Log()
+    factory = make_factory(log)
+    stubborn = Stubborn(factory, log)
+    tree = factory.create_tree_from_text(_STUBBORN_TREE)
+    snapshot = TaskSnapshot()
+    started = time.monotonic()
+    async with anyio.create_task_group() as group:
+        if not on_asyncio():
+            group.start_soon(stubborn.release_after, 1.0)
+        with anyio.move_on_after(0.05) as scope:
+            await tree.tick_while_running(sleep=None)
+        assert scope.cancelled_caught
+        assert time.monotonic() - started < 0.05 + 3 * HALT_TIMEOUT + 1.5
+        assert entries(tree) == {"long_halted": 1, "stubborn_halted": 1}
+        stubborn.release.set()
+        await stubborn.ended.wait()
+    await snapshot.assert_none_left()
+
+
+# --------------------------------------------------------------------------------------------
+# An action that blocks the event loop
+
+
+def make_blocking_factory(log: Log) -> aiobt.BehaviorTreeFactory:
+    factory = make_factory(log)
+
+    async def block(node: Any) -> bool:
+        await anyio.lowlevel.checkpoint()
+        time.sleep(0.1)  # noqa: ASYNC251 - the fault under test
+        log.add("blocked")
+        return True
+
+    factory.register_simple_action("Block", block)
+    return factory
+
+
+async def heartbeat(beats: list[float]) -> None:
+    while True:
+        beats.append(time.monotonic())
+        await anyio.sleep(0.005)
+
+
+async def test_action_that_blocks_the_loop_for_100_ms(caplog: pytest.LogCaptureFixture) -> None:
+    """The tree completes with its normal outcome; everything else on the loop (timers, other
+    tasks) is late by the blocked time, nothing is lost. asyncio's debug mode names the
+    culprit in a warning."""
+    caplog.set_level(logging.WARNING, logger="asyncio")
+    log = Log()
+    tree = make_blocking_factory(log).create_tree_from_text(
+        wrap('<Parallel><Block name="block"/><Sleep name="timer" msec="20"/></Parallel>')
+    )
+    beats: list[float] = []
+    snapshot = TaskSnapshot()
+    async with anyio.create_task_group() as group:
+        group.start_soon(heartbeat, beats)
+        started = time.monotonic()
+        with anyio.fail_after(5):
+            assert await tree.tick_while_running(sleep=None) is SUCCESS
+        took = time.monotonic() - started
+        group.cancel_scope.cancel()
+    await snapshot.assert_none_left()
+    assert log.lines == ["blocked"]
+    # The 20 ms Sleep could only fire after the block: the tree took the block's time.
+    assert 0.1 <= took < 1.0
+    gaps = [b - a for a, b in itertools.pairwise(beats)]
+    assert max(gaps) >= 0.095  # the heartbeat stalled while the loop was blocked
+    assert all_idle(tree)
+    if on_asyncio():
+        assert any("took" in record.getMessage() for record in caplog.records)
+
+
+async def test_blocking_past_a_timeout_deadline_gives_success_or_failure() -> None:
+    """``Timeout msec=30`` around an action that blocks 100 ms: when the loop wakes, both the
+    action's end and the deadline are due. asyncio runs the task's completion first
+    (SUCCESS); trio may run either first (its scheduler shuffles ready tasks): SUCCESS or
+    FAILURE. Either way no error and no task left."""
+    log = Log()
+    factory = make_blocking_factory(log)
+    outcomes: set[NodeStatus] = set()
+    snapshot = TaskSnapshot()
+    for _ in range(3):
+        tree = factory.create_tree_from_text(wrap('<Timeout msec="30"><Block/></Timeout>'))
+        with anyio.fail_after(5):
+            outcomes.add(await tree.tick_while_running(sleep=None))
+        assert all_idle(tree)
+    await snapshot.assert_none_left()
+    assert outcomes <= {SUCCESS, FAILURE}
+    if on_asyncio():
+        assert outcomes == {SUCCESS}
+
+
+# --------------------------------------------------------------------------------------------
+# An _onHalted script that fails
+
+_FAILING_ON_HALTED = wrap(
+    "<Parallel>"
+    '<Long name="a" _onHalted="x = 1"/>'
+    '<Long name="b" _onHalted="b_halted := 1"/>'
+    '<Sequence><Long name="c" _onHalted="c_halted := 1"/></Sequence>'
+    '<Sleep name="timer" msec="60000" _onHalted="timer_halted := 1"/>'
+    "</Parallel>"
+)
+
+
+def assert_on_halted_error(error: aiobt.NodeExecutionError) -> None:
+    assert error.node_path == "a"
+    assert error.registration_id == "Long"
+    assert isinstance(error.__cause__, aiobt.ScriptError)
+    assert "The blackboard entry [x] doesn't exist" in str(error)
+
+
+async def test_failing_on_halted_in_halt_tree() -> None:
+    log = Log()
+    tree = make_factory(log).create_tree_from_text(_FAILING_ON_HALTED)
+    snapshot = TaskSnapshot()
+    async with tree:
+        assert await tree.tick_once() is RUNNING
+        await anyio.sleep(0.01)
+        with pytest.raises(aiobt.NodeExecutionError) as info:
+            await tree.halt_tree()
+        assert_on_halted_error(info.value)
+        # Every node halted, every cleanup done, every other _onHalted run.
+        assert all_idle(tree)
+        assert sorted(log.lines) == ["cleanup a", "cleanup b", "cleanup c"]
+        assert entries(tree) == {"b_halted": 1, "c_halted": 1, "timer_halted": 1}
+        # The tree is still usable.
+        assert await tree.tick_once() is RUNNING
+        tree.root_blackboard().set("x", 0)  # now the script works
+    await snapshot.assert_none_left()
+    assert tree.root_blackboard().get("x") == 1
+
+
+async def test_failing_on_halted_when_leaving_the_scope() -> None:
+    """The error leaves ``async with tree`` after the scope closed (every task reaped)."""
+    log = Log()
+    tree = make_factory(log).create_tree_from_text(_FAILING_ON_HALTED)
+    snapshot = TaskSnapshot()
+    with pytest.raises(aiobt.NodeExecutionError) as info:
+        async with tree:
+            assert await tree.tick_once() is RUNNING
+            await anyio.sleep(0.01)
+    assert_on_halted_error(info.value)
+    await snapshot.assert_none_left()
+    assert all_idle(tree)
+    assert sorted(log.lines) == ["cleanup a", "cleanup b", "cleanup c"]
+    assert entries(tree) == {"b_halted": 1, "c_halted": 1, "timer_halted": 1}
+
+
+async def test_failing_on_halted_when_a_sibling_fails_the_parallel() -> None:
+    """A halt caused by the tick itself (Parallel failing): the tick raises the
+    ``_onHalted`` error instead of returning FAILURE; the rest is halted as above."""
+    log = Log()
+    tree = make_factory(log).create_tree_from_text(
+        wrap(
+            '<Parallel failure_count="1">'
+            '<Long name="a" _onHalted="x = 1"/>'
+            '<Long name="b" _onHalted="b_halted := 1"/>'
+            '<Sequence><Sleep msec="5"/><AlwaysFailure/></Sequence>'
+            "</Parallel>"
+        )
+    )
+    snapshot = TaskSnapshot()
+    with anyio.fail_after(5), pytest.raises(aiobt.NodeExecutionError) as info:
+        await tree.tick_while_running(sleep=None)
+    assert_on_halted_error(info.value)
+    await snapshot.assert_none_left()
+    assert all_idle(tree)
+    assert sorted(log.lines) == ["cleanup a", "cleanup b"]
+    assert entries(tree) == {"b_halted": 1}
+
+
+# --------------------------------------------------------------------------------------------
+# Many tasks at once
+
+
+async def test_many_raising_and_running_actions_leave_no_task() -> None:
+    log = Log()
+    body = "".join(f'<Long name="l{i}"/>' for i in range(200))
+    tree = make_factory(log).create_tree_from_text(
+        wrap(f'<Parallel>{body}<Boom name="bad"/></Parallel>')
+    )
+    snapshot = TaskSnapshot()
+    with anyio.fail_after(5), pytest.raises(aiobt.NodeExecutionError):
+        await tree.tick_while_running(sleep=None)
+    await snapshot.assert_none_left()
+    assert sorted(log.lines) == sorted(f"cleanup l{i}" for i in range(200))
+    assert all_idle(tree)
