@@ -567,22 +567,33 @@ def _live_tasks() -> dict[object, str]:
     return tasks
 
 
-def _seed_scheduler(seed: int) -> None:
-    """Make trio's scheduling order the same in every run.
+def _deterministic_scheduler(seed: int) -> Callable[[], None]:
+    """Make trio schedule every run in the same order; returns the undo.
 
-    trio shuffles the tasks woken in one batch with a private, unseeded ``random.Random``; a
-    fixed seed makes each run schedule exactly like the first one. asyncio needs nothing.
+    trio runs the tasks woken together in an order it shuffles with a private, unseeded
+    ``random.Random``, and breaks ties between equal deadlines by object ids. Its private
+    switch ``_ALLOW_DETERMINISTIC_SCHEDULING`` (the one pytest-trio turns on under
+    Hypothesis) sorts each batch by task creation order before a shuffle with that generator,
+    which is seeded here. asyncio needs nothing: its queues are FIFO.
     """
     if _backend() != "trio":
-        return
+        return lambda: None
     try:
         from trio._core import _run
     except ImportError:  # pragma: no cover - a trio without that module
-        return
+        return lambda: None
     generator = getattr(_run, "_r", None)
     seed_method = getattr(generator, "seed", None)
-    if callable(seed_method):
-        seed_method(seed)
+    if not callable(seed_method) or not hasattr(_run, "_ALLOW_DETERMINISTIC_SCHEDULING"):
+        return lambda: None  # pragma: no cover - another trio
+    seed_method(seed)
+    previous = _run._ALLOW_DETERMINISTIC_SCHEDULING
+    _patch(_run, "_ALLOW_DETERMINISTIC_SCHEDULING", True)
+
+    def undo() -> None:
+        _patch(_run, "_ALLOW_DETERMINISTIC_SCHEDULING", previous)
+
+    return undo
 
 
 # -- running --------------------------------------------------------------------------------
@@ -594,7 +605,20 @@ async def _run_scenario(
     forbid_late_starts: bool,
 ) -> tuple[PointResult, list[InterruptionPoint]]:
     backend = _backend()
-    _seed_scheduler(seed)
+    undo_scheduler = _deterministic_scheduler(seed)
+    try:
+        return await _run_instrumented(tree_factory, scenario, target, forbid_late_starts, backend)
+    finally:
+        undo_scheduler()
+
+
+async def _run_instrumented(
+    tree_factory: TreeFactory,
+    scenario: Scenario,
+    target: InterruptionPoint | None,
+    forbid_late_starts: bool,
+    backend: str,
+) -> tuple[PointResult, list[InterruptionPoint]]:
     tree = tree_factory()
     probe = _Probe(tree, target)
     probe.forbid_late_starts = forbid_late_starts

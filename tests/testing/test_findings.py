@@ -1,0 +1,112 @@
+"""Runtime behaviours found with aiobt.testing, pinned as strict xfails until the runtime
+changes (each reason names the place and the fix)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import anyio
+import anyio.lowlevel
+import pytest
+
+import aiobt
+from aiobt import NodeStatus
+from aiobt.testing import (
+    CancellationViolation,
+    ScriptedCoroAction,
+    VirtualClock,
+    explore_cancellation,
+    register_scripted,
+    wrap_main,
+)
+
+from ._examples import load_example
+
+#: More checkpoints than a correct run of these trees needs by far (they need a few dozen).
+CHECKPOINT_BUDGET = 10_000
+
+
+@pytest.fixture
+def checkpoint_budget(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
+    """``anyio.lowlevel.checkpoint()`` raises once called more than CHECKPOINT_BUDGET times.
+
+    A loop of checkpoints waiting for something that needs time to pass never ends on virtual
+    time (time only moves when no task is ready); the budget turns that hang into an error.
+    """
+    original = anyio.lowlevel.checkpoint
+    calls = 0
+
+    async def counted() -> None:
+        nonlocal calls
+        calls += 1
+        if calls > CHECKPOINT_BUDGET:
+            raise RuntimeError(f"spinning: more than {CHECKPOINT_BUDGET} checkpoints")
+        await original()
+
+    monkeypatch.setattr(anyio.lowlevel, "checkpoint", counted)
+    yield
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="runtime: TreeContext.settle() (aiobt/_context.py, the `if self._settling:` branch) "
+    "waits for the settle the timer task is draining with a loop of "
+    "anyio.lowlevel.checkpoint(): it burns a CPU core for as long as the halted action's "
+    "cleanup takes, and on virtual time (trio MockClock, VirtualTimeEventLoop) time never "
+    "advances, so it never ends. Fix: an anyio.Event set in the finally of the draining "
+    "settle, awaited (shielded) by the others.",
+)
+@pytest.mark.usefixtures("checkpoint_budget")
+async def test_timeout_halting_an_action_with_a_slow_cleanup_ends_on_virtual_time(
+    virtual_clock: VirtualClock,
+) -> None:
+    factory = aiobt.BehaviorTreeFactory()
+    drive = register_scripted(
+        factory, "Drive", ScriptedCoroAction, steps=[(10.0, "SUCCESS")], cleanup=0.25
+    )
+    tree = factory.create_tree_from_text(
+        wrap_main('<Timeout msec="1000"><Drive _onHalted="halted := true"/></Timeout>')
+    )
+    started = virtual_clock.current_time()
+    assert await tree.run() is NodeStatus.FAILURE
+    assert virtual_clock.current_time() - started == pytest.approx(1.25)
+    assert drive.only.cleanups == 1
+
+
+LATE_START = (
+    "runtime, asyncio: Tree._tick_root (aiobt/tree.py) ticks again as soon as "
+    "context.wait_wake_up() returns. OpenDoor's task has ended but its done callback (asyncio "
+    "runs those one loop step later) and the caller's cancellation come in the same step: "
+    "the wake-up resolves the wait first, anyio cannot cancel a wait already resolved, so the "
+    "wait returns normally and the next tick starts MoveBase (IDLE->RUNNING, a new task) after "
+    "the cancellation was requested; it is halted at the next wait. Fix: `await "
+    "anyio.lowlevel.checkpoint_if_cancelled()` after each wait_wake_up() (and after a shielded "
+    "settle), before ticking."
+)
+
+
+@pytest.mark.parametrize(
+    "anyio_backend",
+    [
+        pytest.param(
+            VirtualClock().anyio_backend("asyncio", {"debug": True}),
+            id="asyncio",
+            marks=pytest.mark.xfail(strict=True, raises=CancellationViolation, reason=LATE_START),
+        ),
+        pytest.param(VirtualClock().anyio_backend("trio"), id="trio"),
+    ],
+)
+async def test_nothing_starts_once_the_cancellation_was_requested() -> None:
+    """The demo tree, cancelled at every point: no node starts after the cancellation."""
+    demo = load_example("demo")
+
+    def make_tree() -> aiobt.Tree:
+        tree: aiobt.Tree = demo.factory.create_tree_from_text(demo.XML)
+        tree.root_blackboard().set("door_closed", True)
+        tree.root_blackboard().set("target", "kitchen")
+        return tree
+
+    async def run(tree: aiobt.Tree) -> NodeStatus:
+        return await tree.run()
+
+    await explore_cancellation(make_tree, run, forbid_late_starts=True)
