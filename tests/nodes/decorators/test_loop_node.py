@@ -257,3 +257,11 @@ async def test_loop_halt_halts_the_running_child() -> None:
         await tree.halt_tree()
         assert leaves["a"].status is IDLE
     assert leaves["a"].counters() == {"starts": 1, "runs": 0, "halts": 1}
+
+
+async def test_loop_missing_entry_is_a_tick_error() -> None:
+    tree, _ = _make('<LoopInt queue="{q}"><C name="c"/></LoopInt>')
+    async with tree:
+        tree.root_blackboard().unset("q")  # declared when the tree was built; now gone
+        with pytest.raises(aiobt.NodeExecutionError, match=r"the entry \[q\] holds an empty"):
+            await tree.tick_exactly_once()
