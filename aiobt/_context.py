@@ -14,7 +14,6 @@ from typing import TYPE_CHECKING, Any
 
 import anyio
 import anyio.abc
-import anyio.lowlevel
 
 from ._timers import TimerHandle, TimerQueue
 from .errors import HaltTimeoutError, NodeExecutionError, TreeStateError
@@ -70,7 +69,8 @@ class TreeContext:
         self._wake_event: anyio.Event | None = None
         #: Work left by halts, in order: a halted task to await, or an _onHalted to run.
         self.pending: deque[PendingTask | Callable[[], None]] = deque()
-        self._settling = False
+        #: Set while a settle() drains ``pending``; others wait for it instead of spinning.
+        self._drained: anyio.Event | None = None
         #: An error raised outside any tick (a timer callback, a halt it caused); the next
         #: tick raises it, so it is never lost.
         self.background_error: Exception | None = None
@@ -156,13 +156,15 @@ class TreeContext:
         Errors are collected so that every pending halt is finished; the first is raised.
         Shielded: a cancelled caller still gets every cleanup and ``_onHalted`` done.
         """
-        if self._settling:
+        drained = self._drained
+        if drained is not None:
             # Another settle (the timer task, or the tree) is draining the queue: wait for it.
             with anyio.CancelScope(shield=True):
-                while self._settling:
-                    await anyio.lowlevel.checkpoint()
+                await drained.wait()
+            if self.pending:
+                await self.settle()
             return
-        self._settling = True
+        self._drained = drained = anyio.Event()
         first_error: BaseException | None = None
         try:
             with anyio.CancelScope(shield=True):
@@ -177,9 +179,15 @@ class TreeContext:
                         if first_error is None:
                             first_error = exc
         finally:
-            self._settling = False
+            self._drained = None
+            drained.set()
         if first_error is not None:
             raise first_error
+
+    @property
+    def settling(self) -> bool:
+        """True while halted tasks are being awaited (by the tree or the timer task)."""
+        return self._drained is not None
 
     async def _await_task(self, item: PendingTask) -> None:
         if not item.done:

@@ -177,12 +177,12 @@ class Tree:
         root = self.root_node
         status = IDLE
         try:
-            if context.pending:
+            if context.pending or context.settling:
                 await context.settle()
             context.raise_background_error()
             while True:
                 status = self._tick_root_once()
-                if context.pending:
+                if context.pending or context.settling:
                     await context.settle()
                 if mode is not _Mode.EXACTLY_ONCE:
                     reticks = 0
@@ -191,7 +191,7 @@ class Tree:
                         if reticks % _RETICKS_PER_CHECKPOINT == 0:
                             await anyio.lowlevel.checkpoint()
                         status = self._tick_root_once()
-                        if context.pending:
+                        if context.pending or context.settling:
                             await context.settle()
                 if status is SUCCESS or status is FAILURE:
                     root.reset_status()

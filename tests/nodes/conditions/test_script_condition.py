@@ -44,7 +44,6 @@ def test_script_condition_is_a_condition() -> None:
         ("1", SUCCESS),
         ("0", FAILURE),
         ("2.5", SUCCESS),  # a double is true when non-zero
-        ("-1", SUCCESS),  # unary minus gives a double
         ("0.0", FAILURE),
         ("a == 5", SUCCESS),
         ("a != 5", FAILURE),
@@ -62,8 +61,9 @@ async def test_script_condition_tests_the_value_of_the_last_statement(
         assert await tree.tick_exactly_once() is expected
 
 
-@pytest.mark.parametrize("code", ["2", "'true'", "'1'", "'abc'"])
+@pytest.mark.parametrize("code", ["2", "'true'", "'1'", "'abc'", "-1", "-0.5"])
 async def test_script_condition_value_that_is_not_a_boolean_fails_the_tick(code: str) -> None:
+    """Negative numbers too: BT.CPP checks the sign before the boolean conversion."""
     tree = make_tree(f'<ScriptCondition code="{code}"/>')
     async with tree:
         with pytest.raises(NodeExecutionError) as info:

@@ -65,7 +65,7 @@ FALLBACK_CASES: dict[str, Case] = {
     "idle-child-is-a-logic-error": (
         '<Fallback name="fb"><Cond name="a"/><Cond name="b"/></Fallback>',
         {"a": "F", "b": "I"},
-        [("tick", "!A children should not return IDLE", "a:tick b:tick", "")],
+        [("tick", "!you are not allowed to set manually the status to IDLE", "a:tick b:tick", "")],
     ),
     "halt-halts-running-child-and-restarts-at-first": (
         '<Fallback name="fb"><Cond name="a"/><Act name="b"/></Fallback>',

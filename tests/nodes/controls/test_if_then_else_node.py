@@ -82,7 +82,7 @@ CASES: dict[str, Case] = {
     "idle-condition-is-an-error": (
         ite('<Cond name="c"/><Sync name="t"/>'),
         {"c": "I"},
-        [("tick", "!Something unexpected happened in IfThenElseNode", "c:tick", "")],
+        [("tick", "!you are not allowed to set manually the status to IDLE", "c:tick", "")],
     ),
     "skipped-then-branch-gives-skipped": (
         ite('<Sync name="c"/><Sync name="t" _skipIf="true"/>'),

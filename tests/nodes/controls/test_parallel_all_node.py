@@ -91,7 +91,7 @@ CASES: dict[str, Case] = {
     "idle-child-is-a-logic-error": (
         pall("", '<Sync name="a"/><Cond name="b"/>'),
         {"b": "I"},
-        [("tick", "!A children should not return IDLE", "a:tick b:tick", "")],
+        [("tick", "!you are not allowed to set manually the status to IDLE", "a:tick b:tick", "")],
     ),
     "port-read-on-every-tick": (
         pall('max_failures="{mf}"', '<Cond name="f"/><Act name="a"/>'),

@@ -159,7 +159,7 @@ CASES: dict[str, Case] = {
     "idle-child-is-a-logic-error": (
         par("", '<Sync name="a"/><Cond name="b"/>'),
         {"b": "I"},
-        [("tick", "!A children should not return IDLE", "a:tick b:tick", "")],
+        [("tick", "!you are not allowed to set manually the status to IDLE", "a:tick b:tick", "")],
     ),
     "ports-read-on-every-tick": (
         par('success_count="{sc}"', '<Act name="a"/><Sync name="b"/>'),

@@ -88,7 +88,7 @@ CASES: dict[str, Case] = {
     "idle-child-is-a-logic-error": (
         '<ReactiveFallback name="rf"><Cond name="a"/><Cond name="b"/></ReactiveFallback>',
         {"a": "F", "b": "I"},
-        [("tick", "!A children should not return IDLE", "a:tick b:tick", "")],
+        [("tick", "!you are not allowed to set manually the status to IDLE", "a:tick b:tick", "")],
     ),
     "halt-halts-running-child-and-resets": (
         '<ReactiveFallback name="rf"><Cond name="c"/><Act name="a"/></ReactiveFallback>',

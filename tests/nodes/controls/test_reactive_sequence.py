@@ -91,7 +91,7 @@ CASES: dict[str, Case] = {
     "idle-child-is-a-logic-error": (
         '<ReactiveSequence name="rs"><Sync name="a"/><Cond name="b"/></ReactiveSequence>',
         {"b": "I"},
-        [("tick", "!A children should not return IDLE", "a:tick b:tick", "")],
+        [("tick", "!you are not allowed to set manually the status to IDLE", "a:tick b:tick", "")],
     ),
     "halt-halts-running-child-and-resets": (
         '<ReactiveSequence name="rs"><Cond name="c"/><Act name="a"/></ReactiveSequence>',

@@ -75,7 +75,7 @@ SEQUENCE_CASES: dict[str, Case] = {
     "idle-child-is-a-logic-error": (
         '<Sequence name="seq"><Sync name="a"/><Cond name="b"/></Sequence>',
         {"b": "I"},
-        [("tick", "!A children should not return IDLE", "a:tick b:tick", "")],
+        [("tick", "!you are not allowed to set manually the status to IDLE", "a:tick b:tick", "")],
     ),
     "halt-halts-running-child-and-restarts-at-first": (
         '<Sequence name="seq"><Sync name="a"/><Act name="b"/></Sequence>',

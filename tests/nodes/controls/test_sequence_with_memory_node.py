@@ -83,7 +83,7 @@ CASES: dict[str, Case] = {
     "idle-child-is-a-logic-error": (
         '<SequenceWithMemory name="swm"><Cond name="a"/></SequenceWithMemory>',
         {"a": "I"},
-        [("tick", "!A children should not return IDLE", "a:tick", "")],
+        [("tick", "!you are not allowed to set manually the status to IDLE", "a:tick", "")],
     ),
     "halt-keeps-the-position": (
         '<SequenceWithMemory name="swm"><Sync name="a"/><Act name="b"/><Sync name="c"/>'
@@ -117,7 +117,7 @@ async def test_position_survives_an_exception() -> None:
     )
     async with tree:
         assert await tree.tick_exactly_once() is aiobt.NodeStatus.RUNNING
-        with pytest.raises(aiobt.NodeExecutionError, match="A children should not return IDLE"):
+        with pytest.raises(aiobt.NodeExecutionError, match="not allowed to set manually the status to IDLE"):
             await tree.tick_exactly_once()
         script.set("b", "S")
         script.take_log()

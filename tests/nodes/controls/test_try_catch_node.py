@@ -98,7 +98,7 @@ CASES: dict[str, Case] = {
     "idle-try-child-is-a-logic-error": (
         tc('<Cond name="a"/><Sync name="catch"/>'),
         {"a": "I"},
-        [("tick", "!A child should not return IDLE", "a:tick", "")],
+        [("tick", "!you are not allowed to set manually the status to IDLE", "a:tick", "")],
     ),
     "halt-without-catch-on-halt-does-not-tick-the-catch-child": (
         tc('<Act name="a"/><Sync name="catch"/>'),

@@ -294,12 +294,6 @@ async def test_timeout_over_a_pending_coroutine_is_quiet_and_its_deadline_wakes_
     check_duration(anyio.current_time() - start, 0.03, virtual_time)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="shared runtime: Tree._tick_root ticks and returns without waiting for a settle() "
-    "that the timer task is still draining, so the Timeout's FAILURE is returned while the "
-    "halted child's cleanup still runs (with an _onHalted queued behind it, it does wait)",
-)
 @pytest.mark.parametrize("anyio_backend", ["asyncio", "trio"])
 async def test_timeout_failure_comes_after_the_halted_childs_cleanup() -> None:
     events: list[str] = []
