@@ -12,7 +12,11 @@ there from outside (like a caller whose ``move_on_after`` expired), and checks a
   started during the run is still alive (asyncio: ``asyncio.all_tasks()``; trio: the task
   tree);
 * the cancellation reached the caller: the scenario raised the backend's cancellation
-  exception, neither returning a result nor raising something else.
+  exception, or it returned during its final shielded halts with the cancellation still
+  pending (the caller's next checkpoint raises it); raising anything else is a violation.
+
+``forbid_late_starts=True`` adds a stricter one: nothing starts (no node IDLE->RUNNING, no
+action coroutine) once the cancellation was requested.
 
 The interruption points are:
 
