@@ -1,5 +1,5 @@
-"""Runtime behaviours found with aiobt.testing, pinned as strict xfails until the runtime
-changes (each reason names the place and the fix)."""
+"""Runtime behaviours found with aiobt.testing: regression tests for the fixed ones, strict
+xfails (whose reasons name the place and the fix) for the others."""
 
 from __future__ import annotations
 
@@ -47,19 +47,13 @@ def checkpoint_budget(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
     yield
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="runtime: TreeContext.settle() (aiobt/_context.py, the `if self._settling:` branch) "
-    "waits for the settle the timer task is draining with a loop of "
-    "anyio.lowlevel.checkpoint(): it burns a CPU core for as long as the halted action's "
-    "cleanup takes, and on virtual time (trio MockClock, VirtualTimeEventLoop) time never "
-    "advances, so it never ends. Fix: an anyio.Event set in the finally of the draining "
-    "settle, awaited (shielded) by the others.",
-)
 @pytest.mark.usefixtures("checkpoint_budget")
 async def test_timeout_halting_an_action_with_a_slow_cleanup_ends_on_virtual_time(
     virtual_clock: VirtualClock,
 ) -> None:
+    """Found here as a livelock: ``TreeContext.settle()`` waited for the timer task's settle
+    with a loop of checkpoints, so virtual time never advanced (and a CPU core spun on a real
+    clock). Now it awaits an event; the budget turns a relapse into an error, not a hang."""
     factory = aiobt.BehaviorTreeFactory()
     drive = register_scripted(
         factory, "Drive", ScriptedCoroAction, steps=[(10.0, "SUCCESS")], cleanup=0.25
