@@ -6,6 +6,7 @@ from __future__ import annotations
 __all__ = (
     "DEFAULT_EXAMPLES",
     "HANG_LIMIT",
+    "RETICK_WINDOW",
     "SLOW_EXAMPLES",
     "SLOW_TIMEOUT",
     "TaskSnapshot",
@@ -25,7 +26,7 @@ import anyio.lowlevel
 from hypothesis import HealthCheck, settings
 
 import aiobt
-from aiobt import NodeStatus
+from aiobt import NodeStatus, StatusChangeLogger, TreeNode
 
 #: Examples per fuzz target in the default run, and in the run selected by ``-m slow``.
 DEFAULT_EXAMPLES = 200
@@ -35,12 +36,8 @@ SLOW_TIMEOUT = 600
 #: Seconds one fuzz example may take before it counts as a hang.
 HANG_LIMIT = 5.0
 
-_HEALTH = [
-    HealthCheck.too_slow,
-    HealthCheck.data_too_large,
-    # `anyio_backend` is function-scoped but constant across the examples of one test.
-    HealthCheck.function_scoped_fixture,
-]
+#: Documents are large and slow to generate by design.
+_HEALTH = [HealthCheck.too_slow, HealthCheck.data_too_large]
 
 #: The default run: the same examples on every run (no database, no randomness).
 fuzz_default = settings(
@@ -112,28 +109,61 @@ class TaskSnapshot:
         assert not left, f"tasks left after the tree's scope: {left}"
 
 
-async def run_briefly(tree: aiobt.Tree, ticks: int, window: float | None) -> NodeStatus | None:
+#: Seconds one ``tick_once()`` may take before the tree counts as re-ticking forever.
+RETICK_WINDOW = 0.5
+#: Status changes during that window that tell re-ticking (busy) from a hang (stuck).
+_BUSY_CHANGES = 1000
+
+
+class _ChangeCounter(StatusChangeLogger):
+    def __init__(self, tree: aiobt.Tree) -> None:
+        super().__init__(tree)
+        self.count = 0
+
+    def callback(
+        self, timestamp: float, node: TreeNode, prev_status: NodeStatus, status: NodeStatus
+    ) -> None:
+        self.count += 1
+
+
+async def run_briefly(tree: aiobt.Tree, ticks: int, window: float | None) -> str:
     """Tick ``tree`` inside its scope, bounded by :data:`HANG_LIMIT` (a hang fails the test
-    with ``TimeoutError``, which is no aiobt error).
+    with ``TimeoutError``, which is no aiobt error); return the last status's name,
+    ``"cancelled"`` or ``"re-ticking"``.
 
     ``window is None``: up to ``ticks`` calls of ``tick_once()``, a checkpoint between them.
     Otherwise ``tick_while_running()`` for at most ``window`` seconds, then cancelled: the
     cancellation must halt the tree like any other exit.
+
+    Known gap, filtered here (docs/reliability.md; ``test_fuzz_xml.py::
+    test_tick_once_returns_when_every_tick_asks_for_another`` is its xfail): like BT.CPP's
+    ``tickOnce()``, ``tick_once()`` ticks again as long as a node asked for a wake-up, so a
+    tree that asks on every tick (``Repeat num_cycles="-1"`` over an async child) never
+    returns. A ``tick_once()`` still running after :data:`RETICK_WINDOW` is accepted only if
+    the tree kept changing statuses meanwhile (busy re-ticking), not if it was stuck.
     """
     snapshot = TaskSnapshot()
-    status: NodeStatus | None = None
-    with anyio.fail_after(HANG_LIMIT):
+    outcome = "cancelled"
+    changes = _ChangeCounter(tree)
+    with anyio.fail_after(HANG_LIMIT), changes:
         async with tree:
             if window is None:
                 for _ in range(ticks):
-                    status = await tree.tick_once()
-                    if status is not NodeStatus.RUNNING:
+                    before = changes.count
+                    with anyio.move_on_after(RETICK_WINDOW) as bound:
+                        outcome = (await tree.tick_once()).name
+                    if bound.cancelled_caught:
+                        busy = changes.count - before
+                        assert busy > _BUSY_CHANGES, f"tick_once() stuck ({busy} changes)"
+                        outcome = "re-ticking"
+                        break
+                    if outcome != "RUNNING":
                         break
                     await anyio.lowlevel.checkpoint()
             else:
                 with anyio.move_on_after(window):
-                    status = await tree.tick_while_running(sleep=0.001)
+                    outcome = (await tree.tick_while_running(sleep=0.001)).name
     await snapshot.assert_none_left()
     for node in tree.iter_nodes():
         assert node.status is NodeStatus.IDLE, f"{node.full_path} left {node.status.name}"
-    return status
+    return outcome

@@ -411,14 +411,16 @@ def test_ros_pkg_include_is_refused(layout: tuple[Path, Path]) -> None:
 @pytest.mark.xfail(
     strict=True,
     reason="runtime bug: aiobt/xml/reader.py _read_bounded() calls open(path, 'rb') before "
-    "checking S_ISREG, so an <include> of a FIFO inside the include root blocks forever",
+    "checking S_ISREG, so reading a FIFO (an <include> inside the include root, or the top "
+    "file) blocks forever",
 )
-def test_include_of_a_fifo_is_refused_without_blocking(tmp_path: Path) -> None:
+@pytest.mark.parametrize("where", ["include", "top-file"])
+def test_fifo_is_refused_without_blocking(tmp_path: Path, where: str) -> None:
     fifo = tmp_path / "pipe.xml"
     os.mkfifo(fifo)
-    main = main_with_include(tmp_path, "pipe.xml")
+    target = main_with_include(tmp_path, "pipe.xml") if where == "include" else fifo
     error = in_thread(
-        lambda: aiobt.BehaviorTreeFactory().create_tree_from_file(main), unblock_fifo(fifo)
+        lambda: aiobt.BehaviorTreeFactory().create_tree_from_file(target), unblock_fifo(fifo)
     )
     assert isinstance(error, aiobt.XMLError)
     assert "not a regular file" in str(error)
