@@ -190,6 +190,10 @@ class Tree:
                         reticks += 1
                         if reticks % _RETICKS_PER_CHECKPOINT == 0:
                             await anyio.lowlevel.checkpoint()
+                        else:
+                            # A settle above was shielded: a cancellation that came meanwhile
+                            # must stop us before the next tick starts anything new.
+                            await anyio.lowlevel.checkpoint_if_cancelled()
                         status = self._tick_root_once()
                         if context.pending or context.settling:
                             await context.settle()
@@ -211,6 +215,11 @@ class Tree:
                     await context.wait_wake_up(
                         None if sleep is None or math.isinf(sleep) else sleep
                     )
+                # A wake-up and the caller's cancellation can come in the same loop step;
+                # the cancellation wins: no new tick (which could start a new action) after it.
+                await anyio.lowlevel.checkpoint_if_cancelled()
+                if context.pending or context.settling:
+                    await context.settle()
         except BaseException:
             # The tree is halted before any error or cancellation leaves it: every RUNNING
             # node is halted, its task reaped and its _onHalted run (docs/differences.md).

@@ -2,27 +2,28 @@
 
 While MoveToGoal runs, a battery monitor (a task next to ``tree.run()``) changes
 ``battery_ok``: the robot is charging when the tree starts, the battery is charged a moment
-later, and it runs low again when the robot is halfway. Four trees see this differently:
+later, it runs low when the robot is halfway, and it is charged again a little later. Four
+trees see this differently:
 
-1. ``<Precondition if="battery_ok" else="RUNNING"><MoveToGoal/></Precondition>``: while
-   ``battery_ok`` is false the decorator returns RUNNING without ticking MoveToGoal, and
-   checks ``if`` again on every tick: it waits for the charge. Once MoveToGoal has started,
-   ``if`` is not evaluated again until it completes (as in BT.CPP 4.10), so the low battery
-   halfway goes unnoticed.
+1. ``<Precondition if="battery_ok" else="RUNNING"><MoveToGoal/></Precondition>``: the
+   condition is checked on every tick (the pre/post-conditions page: "use the <Precondition>
+   decorator node ... when you need a condition to be checked on every tick"). While
+   ``battery_ok`` is false the decorator returns RUNNING without ticking MoveToGoal: it waits
+   for the charge. When the battery runs low halfway, MoveToGoal is halted (its task is
+   cancelled, the wheels stop) and the tree stays RUNNING; once charged again, MoveToGoal
+   starts over and reaches the goal.
 2. ``<MoveToGoal _successIf="battery_ok"/>``, battery low at the start: ``_successIf`` is
    evaluated once, when the node starts. It is false, so MoveToGoal starts at once (it does
    not wait for the charge), and nothing that happens to ``battery_ok`` later matters.
 3. The same, battery already charged: ``_successIf`` means "skip the node and return
    SUCCESS", so MoveToGoal does not run at all. It is not a guard.
-4. ``<Precondition ...><MoveToGoal _while="battery_ok" .../></Precondition>``: ``_while`` is
-   the condition checked on every tick, also while the node is RUNNING. When the battery
-   runs low the node is halted: its task is cancelled, its cleanup runs, then its
+4. ``<MoveToGoal _while="battery_ok" _onHalted="aborted := true"/>``, battery charged at the
+   start: ``_while`` is checked on every tick, also while the node is RUNNING. When the
+   battery runs low the node is halted: its task is cancelled, its cleanup runs, then its
    ``_onHalted`` script; the node returns SKIPPED, and so does the tree.
 
-The monitor calls ``tree.emit_wake_up()`` after each change. ``tree.run()`` is event-driven:
-it ticks when a task finishes or a timer fires, not when someone writes to the blackboard.
-Without the wake-up, tree 1 would wait for the charge forever; ``tick_while_running(0.01)``
-would instead notice the change within 10 ms, by polling.
+The monitor only writes the blackboard: a write from outside a tick wakes the event-driven
+``tree.run()``, which ticks again at once and sees the new value.
 
 Run it with ``python examples/battery_precondition.py``.
 """
@@ -48,9 +49,7 @@ TREES = {
     """,
     "WithWhile": """
         <ReactiveSequence>
-          <Precondition if="battery_ok" else="RUNNING">
-            <MoveToGoal _while="battery_ok" _onHalted="aborted := true"/>
-          </Precondition>
+          <MoveToGoal _while="battery_ok" _onHalted="aborted := true"/>
         </ReactiveSequence>
     """,
 }
@@ -65,6 +64,7 @@ class Robot:
 
     def __init__(self) -> None:
         self.halfway = anyio.Event()
+        self.moves = 0
 
 
 def make_factory(robot: Robot) -> aiobt.BehaviorTreeFactory:
@@ -72,11 +72,12 @@ def make_factory(robot: Robot) -> aiobt.BehaviorTreeFactory:
 
     @factory.action("MoveToGoal")
     async def move_to_goal(node: aiobt.TreeNode) -> bool:
+        robot.moves += 1
         try:
             for step in range(1, STEPS + 1):
                 await anyio.sleep(STEP_SECONDS)
                 print(f"    MoveToGoal: step {step}/{STEPS}")
-                if step == STEPS // 2:
+                if step == STEPS // 2 and robot.moves == 1:
                     robot.halfway.set()
         except anyio.get_cancelled_exc_class():
             print("    MoveToGoal: cancelled, stopping the wheels")
@@ -92,11 +93,12 @@ async def battery_monitor(tree: aiobt.Tree, robot: Robot) -> None:
         await anyio.sleep(CHARGING_SECONDS)
         print("    [monitor] battery charged: battery_ok = true")
         blackboard.set("battery_ok", True)
-        tree.emit_wake_up()
     await robot.halfway.wait()
     print("    [monitor] battery low: battery_ok = false")
     blackboard.set("battery_ok", False)
-    tree.emit_wake_up()
+    await anyio.sleep(CHARGING_SECONDS)
+    print("    [monitor] battery charged again: battery_ok = true")
+    blackboard.set("battery_ok", True)
 
 
 async def run_tree(tree_id: str, battery_ok: bool) -> aiobt.NodeStatus:
@@ -127,8 +129,8 @@ async def main() -> None:
     await run_tree("WithSuccessIf", battery_ok=False)
     print('== 3. <MoveToGoal _successIf="battery_ok"/>, battery charged at the start')
     await run_tree("WithSuccessIf", battery_ok=True)
-    print('== 4. <Precondition> around <MoveToGoal _while="battery_ok"/>, battery low at the start')
-    await run_tree("WithWhile", battery_ok=False)
+    print('== 4. <MoveToGoal _while="battery_ok"/>, battery charged at the start')
+    await run_tree("WithWhile", battery_ok=True)
 
 
 if __name__ == "__main__":

@@ -138,8 +138,8 @@ def test_door_skip_if_does_not_open_an_open_door() -> None:
 
 
 def test_battery_conditions_are_checked_at_different_times() -> None:
-    """Precondition waits for the charge then ignores the drop; ``_successIf`` never waits;
-    ``_while`` halts the running action."""
+    """Precondition waits for the charge, halts the action when the battery drops and starts
+    it again once charged; ``_successIf`` never waits; ``_while`` halts the running action."""
     output = _run_script(EXAMPLES_DIR / "battery_precondition.py")
     sections = list(_sections(output).values())
     assert len(sections) == 4
@@ -147,9 +147,12 @@ def test_battery_conditions_are_checked_at_different_times() -> None:
 
     charged = "[monitor] battery charged"
     low = "[monitor] battery low"
-    # 1. waits: the action starts only after the charge, and runs to its end after the drop.
+    # 1. waits for the charge, is halted by the drop, starts over once charged again.
     assert precondition.index(charged) < precondition.index("MoveToGoal                IDLE")
-    assert precondition.index(low) < precondition.index("MoveToGoal: step 4/4")
+    halted = precondition.index("MoveToGoal: cancelled, stopping the wheels")
+    assert precondition.index(low) < halted
+    again = precondition.index("[monitor] battery charged again")
+    assert halted < again < precondition.index("MoveToGoal: step 4/4")
     assert precondition.rstrip().endswith("--> SUCCESS, aborted=False")
     # 2. does not wait: the action starts before the charge.
     assert success_if_low.index("MoveToGoal: step 1/4") < success_if_low.index(charged)

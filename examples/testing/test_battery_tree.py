@@ -1,10 +1,12 @@
 """Testing a tree the way a service that embeds it would: the battery tree of BT.CPP's page on
 pre- and post-conditions (examples/battery_precondition.py), with ``aiobt.testing``.
 
-MoveToGoal drives through a navigation client; ``_while="battery_ok"`` halts it when the
-battery runs low, and a 30 s Timeout bounds the drive. The tests read like the requirements:
+MoveToGoal drives through a navigation client; the Precondition, checked on every tick,
+halts it when the battery runs low and waits for the charge, and a 30 s Timeout bounds the
+drive. The tests read like the requirements:
 
-* when the battery drops, MoveToGoal is halted and its goal cancelled;
+* when the battery drops, MoveToGoal is halted and its goal cancelled, and it is sent again
+  once the battery is charged;
 * the Timeout fires after 30 s (of virtual time: the test takes milliseconds);
 * cancelling the request halts the whole tree, at whatever point it is cancelled.
 
@@ -77,11 +79,12 @@ def make_tree(navigation: Navigation, battery_ok: bool = True) -> aiobt.Tree:
     return tree
 
 
-async def drop_battery_after(tree: aiobt.Tree, seconds: float) -> None:
-    """What the battery monitor of the service does."""
+async def drop_battery_after(tree: aiobt.Tree, seconds: float, recharge: float) -> None:
+    """What the battery monitor of the service does: a blackboard write wakes the tree."""
     await anyio.sleep(seconds)
     tree.root_blackboard().set("battery_ok", False)
-    tree.emit_wake_up()
+    await anyio.sleep(recharge)
+    tree.root_blackboard().set("battery_ok", True)
 
 
 async def test_reaches_the_goal_when_the_battery_holds(virtual_clock: VirtualClock) -> None:
@@ -99,15 +102,17 @@ async def test_battery_drop_halts_move_to_goal_and_cancels_its_goal(
     tree = make_tree(navigation)
     recorder = TransitionRecorder(tree, transition_to_idle=False)
     async with anyio.create_task_group() as group:
-        group.start_soon(drop_battery_after, tree, 5.0)
+        group.start_soon(drop_battery_after, tree, 5.0, 3.0)
         status = await tree.run()
-    # MoveToGoal was halted and returned SKIPPED, so was the Precondition around it; the
-    # ReactiveSequence succeeds with IsLocalized (all children skipped would be SKIPPED).
+    # At 5 s the Precondition sees the low battery: MoveToGoal is halted (its goal
+    # cancelled, its _onHalted run) and the tree waits, RUNNING. At 8 s the battery is
+    # charged again: MoveToGoal is sent again and reaches the goal 12 s later.
     assert status is NodeStatus.SUCCESS
     assert navigation.cancelled == ["kitchen"]
-    assert navigation.reached == []
+    assert navigation.sent == ["kitchen", "kitchen"]
+    assert navigation.reached == ["kitchen"]
     assert tree.root_blackboard().get("aborted") == 1  # `true` is 1.0 in scripts
-    assert virtual_clock.current_time() == pytest.approx(5.0)
+    assert virtual_clock.current_time() == pytest.approx(20.0)
     assert recorder.ticks[0][:5] == [
         "ReactiveSequence IDLE->RUNNING",
         "IsLocalized IDLE->SUCCESS",
@@ -171,7 +176,7 @@ async def test_cancelling_the_request_at_any_point_loses_nothing() -> None:
 
     async def request(tree: aiobt.Tree) -> NodeStatus:
         async with anyio.create_task_group() as group:
-            group.start_soon(drop_battery_after, tree, monitors.pop(tree))
+            group.start_soon(drop_battery_after, tree, monitors.pop(tree), 3.0)
             status = await tree.run()
             group.cancel_scope.cancel()
         return status
@@ -179,8 +184,8 @@ async def test_cancelling_the_request_at_any_point_loses_nothing() -> None:
     report = await explore_cancellation(fresh_tree, request)
     assert report.reference.outcome == "returned"
     assert report.cancelled >= 2, report
-    # Every run that had sent the goal and was cancelled before it ended cancelled it.
-    assert all(nav.sent == nav.cancelled for nav in navigations)
+    # Every goal sent was either reached or cancelled: none is left driving.
+    assert all(len(nav.sent) == len(nav.cancelled) + len(nav.reached) for nav in navigations)
 
 
 def test_scripted_condition_counts_its_ticks() -> None:

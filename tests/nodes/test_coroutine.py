@@ -138,7 +138,9 @@ async def test_cancelling_tick_while_running_halts_and_reraises() -> None:
     factory.register_simple_action("Work", work)
     tree = factory.create_tree_from_text(
         wrap(
-            '<Parallel><Work name="a" _onHalted="ha:=1"/><Work name="b" _onHalted="hb:=1"/></Parallel>'
+            "<Parallel>"
+            '<Work name="a" _onHalted="ha:=1"/><Work name="b" _onHalted="hb:=1"/>'
+            "</Parallel>"
         )
     )
     with anyio.move_on_after(0.05) as scope:

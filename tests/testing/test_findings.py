@@ -12,7 +12,6 @@ import pytest
 import aiobt
 from aiobt import NodeStatus
 from aiobt.testing import (
-    CancellationViolation,
     ScriptedCoroAction,
     VirtualClock,
     explore_cancellation,
@@ -67,31 +66,19 @@ async def test_timeout_halting_an_action_with_a_slow_cleanup_ends_on_virtual_tim
     assert drive.only.cleanups == 1
 
 
-LATE_START = (
-    "runtime, asyncio: Tree._tick_root (aiobt/tree.py) ticks again as soon as "
-    "context.wait_wake_up() returns. OpenDoor's task has ended but its done callback (asyncio "
-    "runs those one loop step later) and the caller's cancellation come in the same step: "
-    "the wake-up resolves the wait first, anyio cannot cancel a wait already resolved, so the "
-    "wait returns normally and the next tick starts MoveBase (IDLE->RUNNING, a new task) after "
-    "the cancellation was requested; it is halted at the next wait. Fix: `await "
-    "anyio.lowlevel.checkpoint_if_cancelled()` after each wait_wake_up() (and after a shielded "
-    "settle), before ticking."
-)
-
-
 @pytest.mark.parametrize(
     "anyio_backend",
     [
-        pytest.param(
-            VirtualClock().anyio_backend("asyncio", {"debug": True}),
-            id="asyncio",
-            marks=pytest.mark.xfail(strict=True, raises=CancellationViolation, reason=LATE_START),
-        ),
+        pytest.param(VirtualClock().anyio_backend("asyncio", {"debug": True}), id="asyncio"),
         pytest.param(VirtualClock().anyio_backend("trio"), id="trio"),
     ],
 )
 async def test_nothing_starts_once_the_cancellation_was_requested() -> None:
-    """The demo tree, cancelled at every point: no node starts after the cancellation."""
+    """The demo tree, cancelled at every point: no node starts after the cancellation.
+
+    It once failed on asyncio: a task's end and the caller's cancellation came in the same
+    loop step, the wake-up won and one more tick started MoveBase. The tree now checks for
+    a pending cancellation after every wait, before ticking."""
     demo = load_example("demo")
 
     def make_tree() -> aiobt.Tree:

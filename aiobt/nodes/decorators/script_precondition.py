@@ -13,7 +13,7 @@ from ...ports import PortsList, blackboard_key, input_port
 from ...script import parse_script, to_bool
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
-from ..tree_node import NodeConfig, TreeNode
+from ..tree_node import NodeConfig
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
@@ -28,22 +28,18 @@ _Script = Callable[..., object]
 
 
 class PreconditionNode(DecoratorNode):
-    """Ticks its child only if the script ``if`` is true; otherwise returns ``else``.
+    """Ticks its child while the script ``if`` is true; otherwise returns ``else``.
 
-    While the child has not been started (the node is IDLE, or ``if`` was false on the
-    previous tick), every tick evaluates ``if``:
+    ``if`` is evaluated on every tick, also while the child is RUNNING (the seed page: "use
+    the <Precondition> decorator node ... when you need a condition to be checked on every
+    tick"):
 
-    - ``if`` false -> the child is not ticked; the node returns ``else`` (FAILURE by
-      default; ``else="RUNNING"`` keeps the node RUNNING and checks ``if`` again on the
-      next tick; ``else="IDLE"`` is an error);
-    - ``if`` true -> the child is ticked, and the node returns what the child returns.
-
-    Once the child is started, ``if`` is not evaluated again until the child completes:
-
-    - child SUCCESS or FAILURE -> the child is reset, the same status; the next tick
-      evaluates ``if`` again;
-    - child RUNNING -> RUNNING;
-    - child SKIPPED -> SKIPPED; the next tick evaluates ``if`` again.
+    - ``if`` true -> the child is ticked; the node returns what the child returns (a
+      completed child is reset);
+    - ``if`` false -> the child is not ticked; if it was RUNNING it is halted first (its
+      task cancelled and cleaned up, its ``_onHalted`` run); the node returns ``else``
+      (FAILURE by default; ``else="RUNNING"`` keeps the node RUNNING and checks ``if`` again
+      on the next tick, restarting the child once it is true; ``else="IDLE"`` is an error).
 
     ``if`` is parsed when the tree is created: a syntax error or a missing ``if`` ("Missing
     parameter [if] in Precondition") fails the load. ``if="{key}"`` takes the script from
@@ -53,25 +49,23 @@ class PreconditionNode(DecoratorNode):
 
     Example::
 
-        <Precondition if="battery_level > 20" else="RUNNING">
-            <Action ID="MoveToGoal"/>
-        </Precondition>
+        <ReactiveSequence>
+            <Precondition if="battery_ok" else="RUNNING">
+                <MoveToGoal/>
+            </Precondition>
+        </ReactiveSequence>
 
     Ports:
         if (str, required): the condition script.
         else (NodeStatus, default FAILURE): what to return when ``if`` is false.
 
-    Halt: halts the child if it is RUNNING and resets it; ``if`` is evaluated again on the
-    next tick.
+    Halt: halts the child if it is RUNNING and resets it.
 
-    Differs from BT.CPP: a halt while the child was running clears the "child started"
-    state, so ``if`` is evaluated on the next tick; BT.CPP keeps it, and the next activation
-    ticks the child without checking ``if``. A SKIPPED child clears it too (the node ends
-    IDLE after SKIPPED, see ``DecoratorNode``, so its run is over); BT.CPP keeps it.
+    Differs from BT.CPP: BT.CPP 4.10 evaluates ``if`` only until the child has started and
+    then ticks the child to its end whatever ``if`` says (and keeps that "started" state
+    across a halt). aiobt follows the seed page, which ranks above BT.CPP for this project:
+    the condition is checked on every tick and a false one stops the running child.
     """
-
-    #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
-    _forwards_quiet: ClassVar[bool] = True
 
     # `else` is declared without a type on purpose: BT.CPP gives enum-typed ports no string
     # converter, so a bad literal such as else="MAYBE" fails when the node is ticked, not
@@ -93,8 +87,6 @@ class PreconditionNode(DecoratorNode):
         #: tick otherwise.
         self._else_fixed = raw_else is None or blackboard_key(ELSE, raw_else) is None
         self._else: NodeStatus | None = None
-        #: The child has been started and has not completed: `if` is not evaluated.
-        self._child_running = False
 
     def _read_if(self, error: type[Exception]) -> str:
         try:
@@ -130,28 +122,15 @@ class PreconditionNode(DecoratorNode):
         else_status = self._else
         if else_status is None:
             else_status = self._read_else()
-        if not self._child_running:
-            config = self.config
-            if not to_bool(self._script(config.blackboard, config.enums)):
-                if else_status is IDLE:
-                    self.set_status(IDLE)  # raises the "not allowed to set IDLE" error
-                return else_status
-            self._child_running = True
+        config = self.config
         child = self.child
+        if not to_bool(self._script(config.blackboard, config.enums)):
+            if child.status is RUNNING:
+                self.reset_child()  # halts it: cleanup, then its _onHalted
+            if else_status is IDLE:
+                self.set_status(IDLE)  # raises the "not allowed to set IDLE" error
+            return else_status
         result = child.execute_tick()
         if result is SUCCESS or result is FAILURE:
-            child.reset_status()  # completed: nothing to halt
-            self._child_running = False
-        elif result is SKIPPED:
-            self._child_running = False  # the node ends IDLE: the run is over
+            self.reset_child()
         return result
-
-    def halt(self) -> None:
-        self._child_running = False
-        super().halt()
-
-    def _quiet_source(self) -> TreeNode | None:
-        # Forwards the quiet state of a RUNNING child only (a reset child may keep a stale
-        # flag from before its halt).
-        child = self._child
-        return child if child is not None and child.status is RUNNING else None

@@ -117,7 +117,9 @@ async def test_position_survives_an_exception() -> None:
     )
     async with tree:
         assert await tree.tick_exactly_once() is aiobt.NodeStatus.RUNNING
-        with pytest.raises(aiobt.NodeExecutionError, match="not allowed to set manually the status to IDLE"):
+        with pytest.raises(
+            aiobt.NodeExecutionError, match="not allowed to set manually the status to IDLE"
+        ):
             await tree.tick_exactly_once()
         script.set("b", "S")
         script.take_log()

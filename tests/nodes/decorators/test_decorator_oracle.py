@@ -257,10 +257,20 @@ CASES = [
         (("set", "ok", False), "e", "e", ("set", "ok", True), "e"),
     ),
     Case(
-        "precondition-not-rechecked-while-running",
+        "precondition-checked-while-running",
         '<Precondition if="ok"><A name="a"/></Precondition>',
         _a(RUNNING, RUNNING, SUCCESS),
         (("set", "ok", True), "e", ("set", "ok", False), "e", "e", "e"),
+        aiobt=(
+            ["RUNNING", "FAILURE", "FAILURE", "FAILURE"],
+            {"a": {"starts": 1, "runs": 0, "halts": 1}},
+        ),
+        oracle=(
+            ["RUNNING", "RUNNING", "SUCCESS", "FAILURE"],
+            {"a": {"starts": 1, "runs": 2, "halts": 0}},
+        ),
+        reason="the seed page: Precondition checks `if` on every tick, a false one halts the "
+        "running child (BT.CPP checks it only until the child started)",
     ),
     Case(
         "precondition-halt",

@@ -78,7 +78,9 @@ async def test_precondition_else_running_checks_if_on_every_tick() -> None:
     assert leaves["c"].counters() == {"ticks": 1}
 
 
-async def test_precondition_is_not_checked_again_while_the_child_runs() -> None:
+async def test_precondition_is_checked_while_the_child_runs_and_halts_it_when_false() -> None:
+    """Differs from BT.CPP (the seed page ranks above it): ``if`` is checked on every tick;
+    BT.CPP 4.10 would let the started child run to its end."""
     bb = Blackboard.create()
     bb.set("ok", True)
     tree, leaves = _make(
@@ -86,12 +88,32 @@ async def test_precondition_is_not_checked_again_while_the_child_runs() -> None:
     )
     async with tree:
         assert await tree.tick_exactly_once() is RUNNING
+        assert await tree.tick_exactly_once() is RUNNING
         bb.set("ok", False)
-        # The child started: it runs to its end although `if` is now false.
+        assert await tree.tick_exactly_once() is FAILURE  # halted, then `else`
+        assert tree.root_node.status is IDLE
+    assert leaves["a"].counters() == {"starts": 1, "runs": 1, "halts": 1}
+
+
+async def test_precondition_else_running_pauses_by_halting_and_restarts_the_child() -> None:
+    """The seed's battery pattern: when ``battery_ok`` drops, MoveToGoal is halted and the
+    node stays RUNNING; when it is back, MoveToGoal starts again."""
+    bb = Blackboard.create()
+    bb.set("battery_ok", True)
+    tree, leaves = _make(
+        '<ReactiveSequence><AlwaysSuccess/><Precondition if="battery_ok" else="RUNNING">'
+        '<A name="move" _onHalted="halted := 1"/></Precondition></ReactiveSequence>',
+        bb,
+        A=[RUNNING, RUNNING, SUCCESS],
+    )
+    async with tree:
+        assert await tree.tick_exactly_once() is RUNNING
+        bb.set("battery_ok", False)
+        assert await statuses(tree, 2) == [RUNNING, RUNNING]
+        assert bb.get("halted") == 1
+        bb.set("battery_ok", True)
         assert await statuses(tree, 2) == [RUNNING, SUCCESS]
-        # Completed: `if` is evaluated again.
-        assert await tree.tick_exactly_once() is FAILURE
-    assert leaves["a"].counters() == {"starts": 1, "runs": 2, "halts": 0}
+    assert leaves["move"].counters() == {"starts": 2, "runs": 1, "halts": 1}
 
 
 async def test_precondition_halt_clears_child_started_so_if_is_checked_again() -> None:
