@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-__all__ = ("SubtreeInfo", "Tree")
+__all__ = ("MAX_RETICKS", "SubtreeInfo", "Tree")
 
 import asyncio
 import enum
@@ -32,6 +32,11 @@ FAILURE = NodeStatus.FAILURE
 #: Re-ticks in a row (wake-ups inside ``tick_once``) between two yields to the event loop,
 #: so that a tree that keeps asking for more ticks can still be cancelled.
 _RETICKS_PER_CHECKPOINT = 64
+#: At most this many re-ticks in one ``tick_once()``: a tree that asks for another tick on
+#: every tick (``Repeat num_cycles="-1"`` over a synchronous child) returns RUNNING instead
+#: of never returning (BT.CPP's tickOnce spins forever). The wake-up stays asked for, so the
+#: next call, or tick_while_running, goes on at once.
+MAX_RETICKS = 10_000
 
 
 def _running_asyncio_loop() -> asyncio.AbstractEventLoop | None:
@@ -186,7 +191,7 @@ class Tree:
                     await context.settle()
                 if mode is not _Mode.EXACTLY_ONCE:
                     reticks = 0
-                    while status is RUNNING and context.wake_flag:
+                    while status is RUNNING and context.wake_flag and reticks < MAX_RETICKS:
                         reticks += 1
                         if reticks % _RETICKS_PER_CHECKPOINT == 0:
                             await anyio.lowlevel.checkpoint()

@@ -1006,7 +1006,12 @@ def _read_bounded(
 ) -> bytes:
     """Read a regular file of at most *max_bytes*; errors become ``fail(message)``."""
     try:
-        with open(path, "rb") as handle:
+        # O_NONBLOCK: opening a FIFO for reading must not wait for a writer; the file type is
+        # checked on the open descriptor (no race with a swapped path) before reading.
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
+        if hasattr(os, "set_blocking"):
+            os.set_blocking(fd, True)
+        with open(fd, "rb") as handle:
             info = os.fstat(handle.fileno())
             if not stat.S_ISREG(info.st_mode):
                 raise fail(f"Cannot read {what}: {path} is not a regular file")

@@ -90,12 +90,6 @@ def test_corrupted_documents_slow(xml: str, drive: tuple[int, float | None]) -> 
 # Found by fuzzing
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="gap: tick_once() re-ticks as long as a node asked for a wake-up (as BT.CPP's "
-    "tickOnce does), so a tree asking on every tick never returns: aiobt/tree.py "
-    "Tree._tick_root, the unbounded `while status is RUNNING and context.wake_flag` loop",
-)
 @pytest.mark.parametrize(
     "body",
     [
@@ -106,6 +100,8 @@ def test_corrupted_documents_slow(xml: str, drive: tuple[int, float | None]) -> 
     ids=["repeat", "repeat-async-fallback", "repeat-timeout"],
 )
 async def test_tick_once_returns_when_every_tick_asks_for_another(body: str) -> None:
+    """Found by fuzzing: BT.CPP's tickOnce never returns here; aiobt's re-ticks are bounded
+    (docs/differences.md)."""
     tree = aiobt.BehaviorTreeFactory().create_tree_from_text(
         f'<root BTCPP_format="4"><BehaviorTree ID="T">{body}</BehaviorTree></root>'
     )

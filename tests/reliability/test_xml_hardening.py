@@ -408,12 +408,6 @@ def test_ros_pkg_include_is_refused(layout: tuple[Path, Path]) -> None:
 
 
 @needs_fifo
-@pytest.mark.xfail(
-    strict=True,
-    reason="runtime bug: aiobt/xml/reader.py _read_bounded() calls open(path, 'rb') before "
-    "checking S_ISREG, so reading a FIFO (an <include> inside the include root, or the top "
-    "file) blocks forever",
-)
 @pytest.mark.parametrize("where", ["include", "top-file"])
 def test_fifo_is_refused_without_blocking(tmp_path: Path, where: str) -> None:
     fifo = tmp_path / "pipe.xml"
