@@ -23,15 +23,11 @@ if TYPE_CHECKING:
 class TimerHandle:
     """A scheduled callback; ``cancel()`` makes sure it never runs."""
 
-    __slots__ = ("callback", "deadline", "seq")
+    __slots__ = ("callback", "deadline")
 
-    def __init__(self, deadline: float, seq: int, callback: Callable[[], None]) -> None:
+    def __init__(self, deadline: float, callback: Callable[[], None]) -> None:
         self.deadline = deadline
-        self.seq = seq
         self.callback: Callable[[], None] | None = callback
-
-    def __lt__(self, other: TimerHandle) -> bool:
-        return (self.deadline, self.seq) < (other.deadline, other.seq)
 
     @property
     def cancelled(self) -> bool:
@@ -47,16 +43,25 @@ class TimerQueue:
 
     def __init__(self, context: TreeContext) -> None:
         self._context = context
-        self._heap: list[TimerHandle] = []
+        #: (deadline, sequence, handle): tuples compare in C, the sequence keeps FIFO order.
+        self._heap: list[tuple[float, int, TimerHandle]] = []
         self._counter = itertools.count()
         self._changed: anyio.Event | None = None
         self._serving = False
 
+    def _now(self) -> float:
+        # On asyncio, the loop's clock is what anyio.current_time() reads (virtual-time loops
+        # included), without the backend lookup anyio does on every call.
+        loop = self._context.loop
+        return loop.time() if loop is not None else anyio.current_time()
+
     def call_later(self, delay: float, callback: Callable[[], None]) -> TimerHandle:
         """Run ``callback`` (sync, in the timer task) ``delay`` seconds from now."""
-        handle = TimerHandle(anyio.current_time() + max(delay, 0.0), next(self._counter), callback)
-        earliest = not self._heap or handle < self._heap[0]
-        heapq.heappush(self._heap, handle)
+        deadline = self._now() + max(delay, 0.0)
+        handle = TimerHandle(deadline, callback)
+        heap = self._heap
+        earliest = not heap or deadline < heap[0][0]
+        heapq.heappush(heap, (deadline, next(self._counter), handle))
         if not self._serving:
             self._serving = True
             self._context.spawn(self._serve)
@@ -74,18 +79,18 @@ class TimerQueue:
         heap = self._heap
         try:
             while True:
-                while heap and heap[0].callback is None:
+                while heap and heap[0][2].callback is None:
                     heapq.heappop(heap)
                 changed = self._changed = anyio.Event()
                 if not heap:
                     await changed.wait()
                     continue
-                with anyio.move_on_at(heap[0].deadline):
+                with anyio.move_on_at(heap[0][0]):
                     await changed.wait()
-                now = anyio.current_time()
+                now = self._now()
                 fired = False
-                while heap and heap[0].deadline <= now:
-                    callback = heapq.heappop(heap).callback
+                while heap and heap[0][0] <= now:
+                    callback = heapq.heappop(heap)[2].callback
                     if callback is not None:
                         fired = True
                         try:

@@ -262,7 +262,7 @@ async def test_timeout_a_thousand_armed_timeouts_use_no_cpu_while_waiting() -> N
         await anyio.sleep(0.3)
         assert time.process_time() - cpu < 0.05
         await tree.halt_tree()
-        assert all(t.cancelled for t in tree._context.timers._heap)
+        assert all(entry[2].cancelled for entry in tree._context.timers._heap)
 
 
 async def test_timeout_over_a_pending_coroutine_is_quiet_and_its_deadline_wakes_it(
