@@ -281,6 +281,10 @@ class _Compiler:
         #: key -> _READ / _ALWAYS: the entry variable is bound at the current point.
         self._bound: dict[str, int] = {}
         self._uses_storage = False
+        #: Compiling the variant that runs when ``enums`` is empty: no enum checks.
+        self._no_enums = False
+        #: An enum check was emitted (so an enum-free variant is worth having).
+        self._enum_checks = False
         self._line_starts = [0] + [i + 1 for i, c in enumerate(program.source) if c == "\n"]
 
     # -- plumbing ----------------------------------------------------------------------------
@@ -330,25 +334,15 @@ class _Compiler:
     # -- program -----------------------------------------------------------------------------
 
     def compile(self) -> ast.Module:
-        statements = self._program.statements
-        body = self._body
-        for index, statement in enumerate(statements):
-            start = len(body)
-            last = index == len(statements) - 1
-            if isinstance(statement, Assign):
-                entry = self._assignment(statement)
-                if last:
-                    result: ast.expr = _attr(entry, "value") if entry else _const(None)
-                    self._emit(ast.Return(result))
-            else:
-                value = self._expr(statement)
-                if last:
-                    ref = value.ref()
-                    if value.kind == _BOOL:
-                        ref = ast.IfExp(ref, _const(1.0), _const(0.0))
-                    self._emit(ast.Return(ref))
-                self._release(value)
-            _locate(body[start:], self._line_of(statement.pos))
+        body = self._statements()
+        if self._inline and self._enum_checks:
+            # Most callers pass no scripting enums: a copy of the body without the per-read
+            # ``enums and key in enums`` tests runs then (the same code with those tests
+            # known false). Both copies end with a return.
+            self._body, self._bound, self._free = [], {}, []
+            self._no_enums = True
+            fast = self._statements()
+            body = [ast.If(_not(_load("enums")), fast, []), *body]
         prologue: list[ast.stmt] = []
         if self._uses_storage:
             prologue.append(_set("_st", _attr("bb", "_storage")))
@@ -380,6 +374,39 @@ class _Compiler:
         )
         _locate([function], 1)
         return ast.Module([function], [])
+
+    def _statements(self) -> list[ast.stmt]:
+        """Emit every statement of the program into ``self._body``; return it."""
+        statements = self._program.statements
+        body = self._body
+        for index, statement in enumerate(statements):
+            start = len(body)
+            last = index == len(statements) - 1
+            if isinstance(statement, Assign):
+                entry = self._assignment(statement)
+                if last:
+                    result: ast.expr = _attr(entry, "value") if entry else _const(None)
+                    self._emit(ast.Return(result))
+            else:
+                value = self._expr(statement)
+                if last:
+                    ref = value.ref()
+                    previous = body[-1] if len(body) > start else None
+                    if (
+                        value.name is not None
+                        and isinstance(previous, ast.Assign)
+                        and isinstance(previous.targets[0], ast.Name)
+                        and previous.targets[0].id == value.name
+                    ):
+                        # ``_v = <expr>; return _v``: return the expression itself.
+                        body.pop()
+                        ref = previous.value
+                    if value.kind == _BOOL:
+                        ref = ast.IfExp(ref, _const(1.0), _const(0.0))
+                    self._emit(ast.Return(ref))
+                self._release(value)
+            _locate(body[start:], self._line_of(statement.pos))
+        return body
 
     # -- expressions -------------------------------------------------------------------------
 
@@ -427,9 +454,10 @@ class _Compiler:
         if key not in self._bound:
             lookup = self._lookup(entry, key, "_find", ())
         read = [*lookup, _set(result, _attr(entry, "value"))]
-        if key.startswith("@"):
+        if key.startswith("@") or self._no_enums:
             self._emit(*read)
         else:
+            self._enum_checks = True
             is_enum = ast.BoolOp(
                 ast.And(), [_load("enums"), ast.Compare(_const(key), [ast.In()], [_load("enums")])]
             )
@@ -548,7 +576,7 @@ class _Compiler:
                     fast = [ast.Try(fast, [handler], [], [])]
                 return fast
 
-            self._dispatch((left, right), ("float", "int", "bool"), build, slow)
+            self._dispatch((left, right), ("int", "float", "bool"), build, slow)
         elif op == "..":
             kind = _STR
 
@@ -622,7 +650,7 @@ class _Compiler:
                 expr = ast.Compare(ref, [ast.Eq()], [_const(0.0 if kind == "float" else 0)])
             return [_set(result, expr)]
 
-        self._dispatch((operand,), ("float", "int", "bool"), build, slow)
+        self._dispatch((operand,), ("int", "float", "bool"), build, slow)
         self._release(operand)
         return _Val(_BOOL if op == "!" else _FLOAT, result)
 
@@ -677,7 +705,7 @@ class _Compiler:
                 expr = _not(ast.Compare(l_ref, [_NEGATED_ORDER[op]()], [r_ref]))
             return [_set(result, expr)]
 
-        self._dispatch((left, right), ("float", "int", "str", "bool"), build, slow)
+        self._dispatch((left, right), ("int", "float", "str", "bool"), build, slow)
 
     def _ternary(self, node: Ternary) -> _Val:
         result = self._temp()
@@ -696,7 +724,7 @@ class _Compiler:
             def slow() -> list[ast.stmt]:
                 return [_set(flag, _call("_ternary_test", condition.ref()))]
 
-            self._dispatch((condition,), ("float", "int", "bool"), build, slow)
+            self._dispatch((condition,), ("int", "float", "bool"), build, slow)
             test = _load(flag)
             self._free.append(flag)
         self._release(condition)
@@ -813,8 +841,9 @@ class _Compiler:
         with self._conditional(), self._block(generic):
             self._assign_value(entry, key, node.op, node.value)
         float_tests = [_is(_load("_ty"), _load("float"))]
-        if not key.startswith("@") and node.op not in _COMPOUND_OPS:
+        if not key.startswith("@") and node.op not in _COMPOUND_OPS and not self._no_enums:
             # The right side reads the key: a scripting enum of that name wins over the entry.
+            self._enum_checks = True
             not_enum = _not(
                 ast.BoolOp(
                     ast.And(),
