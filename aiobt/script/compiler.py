@@ -23,6 +23,7 @@ __all__ = ("INLINE_LIMIT", "compile_program")
 
 import ast
 import bisect
+import collections
 import gc
 import itertools
 import linecache
@@ -281,6 +282,13 @@ class _Compiler:
         #: key -> _READ / _ALWAYS: the entry variable is bound at the current point.
         self._bound: dict[str, int] = {}
         self._uses_storage = False
+        #: key -> how many times the program names it (read or assigned).
+        self._key_uses = collections.Counter(
+            node.key
+            for statement in program.statements
+            for node in iter_nodes(statement)
+            if isinstance(node, Name)
+        )
         #: Compiling the variant that runs when ``enums`` is empty: no enum checks.
         self._no_enums = False
         #: An enum check was emitted (so an enum-free variant is worth having).
@@ -449,11 +457,18 @@ class _Compiler:
         if not self._inline:
             self._emit(_set(result, _call("_read", _load("bb"), _const(key), _load("enums"))))
             return _Val(_ANY, result, may_be_empty=True)
-        entry = self._entry_name(key)
-        lookup: list[ast.stmt] = []
-        if key not in self._bound:
-            lookup = self._lookup(entry, key, "_find", ())
-        read = [*lookup, _set(result, _attr(entry, "value"))]
+        single = key not in self._bound and self._key_uses[key] == 1
+        read: list[ast.stmt]
+        if single:
+            # The only mention of the key: no entry variable, ``(<lookup>).value`` at once.
+            found = self._lookup_expr(key, "_find", ())
+            read = [_set(result, ast.Attribute(found, "value", ast.Load()))]
+        else:
+            entry = self._entry_name(key)
+            lookup: list[ast.stmt] = []
+            if key not in self._bound:
+                lookup = self._lookup(entry, key, "_find", ())
+            read = [*lookup, _set(result, _attr(entry, "value"))]
         if key.startswith("@") or self._no_enums:
             self._emit(*read)
         else:
@@ -463,20 +478,24 @@ class _Compiler:
             )
             enum = _set(result, _call("_enum", _load("enums"), _const(key)))
             self._emit(ast.If(is_enum, [enum], read))
-        self._bound.setdefault(key, _READ)
+        if not single:
+            self._bound.setdefault(key, _READ)
         return _Val(_ANY, result, may_be_empty=True)
 
     def _lookup(
         self, entry: str, key: str, helper: str, extra: tuple[ast.expr, ...]
     ) -> list[ast.stmt]:
         """``entry = <local dict hit> or helper(bb, key, ...)`` (``@key``: the helper only)."""
+        return [_set(entry, self._lookup_expr(key, helper, extra))]
+
+    def _lookup_expr(self, key: str, helper: str, extra: tuple[ast.expr, ...]) -> ast.expr:
         slow = _call(helper, _load("bb"), _const(key), *extra)
         if key.startswith("@"):
-            return [_set(entry, slow)]
+            return slow
         self._uses_storage = True
         get = ast.Call(ast.Attribute(_load("_st"), "get", ast.Load()), [_const(key)], [])
         # An Entry is always truthy, so ``or`` only falls back on a miss.
-        return [_set(entry, ast.BoolOp(ast.Or(), [get, slow]))]
+        return ast.BoolOp(ast.Or(), [get, slow])
 
     # -- fast-path dispatch -------------------------------------------------------------------
 
