@@ -842,7 +842,7 @@ class _Compiler:
         )
         small_enough = abs(number) <= 2**52 if op != "*" else abs(number) <= 2**22
         int_tests = [
-            _is(_load("_ty"), _load("int")),
+            _type_is(_load("_tc"), "int"),
             ast.Compare(_load("_tc"), [ast.GtE()], [_const(-_SMALL)]),
             ast.Compare(_load("_tc"), [ast.LtE()], [_const(_SMALL)]),
         ]
@@ -859,7 +859,7 @@ class _Compiler:
         generic: list[ast.stmt] = []
         with self._conditional(), self._block(generic):
             self._assign_value(entry, key, node.op, node.value)
-        float_tests = [_is(_load("_ty"), _load("float"))]
+        float_tests = [_type_is(_load("_tc"), "float")]
         if not key.startswith("@") and node.op not in _COMPOUND_OPS and not self._no_enums:
             # The right side reads the key: a scripting enum of that name wins over the entry.
             self._enum_checks = True
@@ -873,7 +873,6 @@ class _Compiler:
             float_tests.append(not_enum)
         self._emit(
             _set("_tc", _attr(entry, "value")),
-            _set("_ty", _call("type", _load("_tc"))),
             ast.If(
                 _and(int_tests),
                 [_set_attr(entry, "value", exact), _bump(entry)],
