@@ -525,16 +525,21 @@ class _Compiler:
                 return
             statics.append(static)
         dynamic = [i for i, static in enumerate(statics) if static is None]
-        type_vars = {i: ("_ty", "_tz")[n] for n, i in enumerate(dynamic)}
-        cases: list[tuple[list[ast.expr], list[ast.stmt]]] = []
+        built: list[tuple[str, list[ast.stmt]]] = []
         for candidate in candidates if dynamic else ("",):
             types = tuple(candidate if static is None else static for static in statics)
             body = build(types)
-            if body is None:
-                continue
+            if body is not None:
+                built.append((candidate, body))
+        # One fast path: ``type(x) is T`` in its test; several: type(x) kept in a local.
+        single = len(built) == 1
+        type_vars = {i: ("_ty", "_tz")[n] for n, i in enumerate(dynamic)}
+        cases: list[tuple[list[ast.expr], list[ast.stmt]]] = []
+        for candidate, body in built:
             tests: list[ast.expr] = []
             for i in dynamic:
-                tests.append(_is(_load(type_vars[i]), _load(candidate)))
+                of = _call("type", operands[i].ref()) if single else _load(type_vars[i])
+                tests.append(_is(of, _load(candidate)))
                 if candidate == "int":
                     ref = operands[i].ref
                     tests.append(ast.Compare(ref(), [ast.GtE()], [_const(-_SMALL)]))
@@ -546,8 +551,9 @@ class _Compiler:
         if not dynamic:
             self._emit(*cases[0][1])
             return
-        for i in dynamic:
-            self._emit(_set(type_vars[i], _call("type", operands[i].ref())))
+        if not single:
+            for i in dynamic:
+                self._emit(_set(type_vars[i], _call("type", operands[i].ref())))
         chain = slow()
         for tests, body in reversed(cases):
             chain = [ast.If(_and(tests), body, chain)]
