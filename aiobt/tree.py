@@ -174,7 +174,14 @@ class Tree:
         return await self._tick_root(_Mode.WHILE_RUNNING, sleep)
 
     async def run(self, sleep: float | None = None) -> NodeStatus:
-        """Run the tree to completion, event-driven: ``tick_while_running(sleep)``."""
+        """Run the tree to completion, event-driven: ``tick_while_running(sleep)``.
+
+        A finished task, a fired timer or a blackboard write from outside ticks the tree at
+        once; nothing is polled. Trees with polled nodes (a ``StatefulActionNode`` that
+        returns RUNNING, a condition reading state outside the blackboard) pass a polling
+        period: ``run(sleep=0.01)``; even then, nothing is polled while everything RUNNING
+        waits on a task or a timer.
+        """
         return await self.tick_while_running(sleep)
 
     async def _tick_root(self, mode: _Mode, sleep: float | None) -> NodeStatus:
