@@ -141,7 +141,6 @@ async def test_a_low_battery_at_the_start_waits_for_the_charge(
         await anyio.sleep(seconds)
         assert navigation.sent == []
         tree.root_blackboard().set("battery_ok", True)
-        tree.emit_wake_up()
 
     async with anyio.create_task_group() as group:
         group.start_soon(charge_after, 40.0)
