@@ -266,11 +266,16 @@ class Tree:
             root = self.root_node
             if root.status is RUNNING:
                 root.halt_node()
-            for node in self.iter_nodes():
-                if node.status is RUNNING:
-                    node.halt_node()
-                elif node.status is not IDLE:
-                    node.reset_status()
+            # Whatever the root's halt did not reach (a node left RUNNING or completed under
+            # an idle parent). The builder's per-subtree lists are in pre-order: parents
+            # before children, and much cheaper to walk than the tree itself.
+            for info in self.subtrees:
+                for node in info.nodes:
+                    status = node.status
+                    if status is RUNNING:
+                        node.halt_node()
+                    elif status is not IDLE:
+                        node.reset_status()
             root.reset_status()
         except Exception:
             if not suppress:
