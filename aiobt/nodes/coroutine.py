@@ -207,6 +207,10 @@ class CoroActionNode(ActionNodeBase):
         )
 
     def _result(self, value: object) -> NodeStatus:
+        if value is True or value is None:
+            return SUCCESS
+        if value is False:
+            return FAILURE
         status = to_status(value, self)
         if status is RUNNING or status is IDLE:
             raise LogicError(
@@ -231,15 +235,18 @@ class CoroActionNode(ActionNodeBase):
         context = self._context
         if context is not None:
             context.native_tasks.discard(task)
-        if not task.cancelled():  # a cancelled task was halted: nothing to report
-            error = task.exception()
-            if isinstance(error, Exception):
-                run.error = error
-            elif error is None:
-                try:
-                    run.result = self._result(task.result())
-                except Exception as exc:
-                    run.error = exc
+        try:
+            value = task.result()
+        except asyncio.CancelledError:
+            pass  # halted: nothing to report
+        except Exception as exc:
+            run.error = exc
+        else:
+            try:
+                run.result = self._result(value)
+            except Exception as exc:
+                run.error = exc
+        # BaseExceptions (KeyboardInterrupt, SystemExit) were re-raised by asyncio itself.
         self._finished(run)
 
     async def _drive(self, run: _Run, coro: Coroutine[Any, Any, object]) -> None:
@@ -260,7 +267,9 @@ class CoroActionNode(ActionNodeBase):
             self._finished(run)
 
     def _finished(self, run: _Run) -> None:
-        run.mark_done()
+        run.done = True
+        if run.finished is not None:
+            run.finished.set()
         if self._run is run:
             self._wake()
             context = self._context
