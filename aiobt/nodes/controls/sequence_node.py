@@ -7,19 +7,11 @@ __all__ = ("AsyncSequenceNode", "SequenceNode")
 
 from typing import ClassVar
 
-from ...errors import LogicError
 from ...status import NodeStatus
-from ..control_node import ControlNode
-from ..tree_node import NodeConfig, TreeNode
-
-IDLE = NodeStatus.IDLE
-RUNNING = NodeStatus.RUNNING
-SUCCESS = NodeStatus.SUCCESS
-FAILURE = NodeStatus.FAILURE
-SKIPPED = NodeStatus.SKIPPED
+from ._sequential import SequentialNode
 
 
-class SequenceNode(ControlNode):
+class SequenceNode(SequentialNode):
     """Ticks its children in order and succeeds when every one of them succeeded.
 
     Not reactive: while a child is RUNNING, the children before it are not ticked again.
@@ -53,101 +45,8 @@ class SequenceNode(ControlNode):
     with a zero skip count.
     """
 
-    #: True for ``AsyncSequence``: yield (RUNNING plus a wake-up) after a synchronous success.
-    asynch: ClassVar[bool] = False
-
-    _forwards_quiet: ClassVar[bool] = True
-
-    def __init__(self, name: str, config: NodeConfig) -> None:
-        super().__init__(name, config)
-        #: The child to tick next. Invariant: 0 whenever the node is not RUNNING.
-        self._index = 0
-        #: Children skipped in the current run.
-        self._skipped = 0
-
-    def tick(self) -> NodeStatus:
-        status = self.status
-        if status is not RUNNING:
-            if status is IDLE:
-                self._skipped = 0
-            self.set_status(RUNNING)
-        if self.asynch:
-            return self._tick_yielding()
-        children = self.children
-        count = len(children)
-        index = self._index
-        while index < count:
-            result = children[index].execute_tick()
-            if result is SUCCESS:
-                index += 1
-            elif result is RUNNING:
-                self._index = index
-                return RUNNING
-            elif result is FAILURE:
-                self._index = 0
-                self.reset_children()
-                return FAILURE
-            elif result is SKIPPED:
-                index += 1
-                self._skipped += 1
-            else:
-                self._index = index
-                raise LogicError(f"[{self.name}]: A children should not return IDLE")
-        all_skipped = self._skipped == count
-        self._index = 0
-        self._skipped = 0
-        # reset_children(), inlined: the hot path of a Sequence that succeeds.
-        for child in children:
-            child_status = child.status
-            if child_status is not IDLE:
-                if child_status is RUNNING:
-                    child.halt_node()
-                child.reset_status()
-        return SKIPPED if all_skipped else SUCCESS
-
-    def _tick_yielding(self) -> NodeStatus:
-        """The loop of ``AsyncSequence``: the same, plus the yield after a child that went
-        from IDLE to SUCCESS in this tick."""
-        children = self.children
-        count = len(children)
-        index = self._index
-        can_wake = self._context is not None
-        while index < count:
-            child = children[index]
-            prev = child.status
-            result = child.execute_tick()
-            if result is SUCCESS:
-                index += 1
-                if prev is IDLE and index < count and can_wake:
-                    self._index = index
-                    self.emit_wake_up()
-                    return RUNNING
-            elif result is RUNNING:
-                self._index = index
-                return RUNNING
-            elif result is FAILURE:
-                self._index = 0
-                self.reset_children()
-                return FAILURE
-            elif result is SKIPPED:
-                index += 1
-                self._skipped += 1
-            else:
-                self._index = index
-                raise LogicError(f"[{self.name}]: A children should not return IDLE")
-        all_skipped = self._skipped == count
-        self._index = 0
-        self._skipped = 0
-        self.reset_children()
-        return SKIPPED if all_skipped else SUCCESS
-
-    def _quiet_source(self) -> TreeNode | None:
-        return self.children[self._index] if self._index < len(self.children) else None
-
-    def halt(self) -> None:
-        self._index = 0
-        self._skipped = 0
-        ControlNode.halt(self)
+    _continue: ClassVar[NodeStatus] = NodeStatus.SUCCESS
+    _stop: ClassVar[NodeStatus] = NodeStatus.FAILURE
 
 
 class AsyncSequenceNode(SequenceNode):
