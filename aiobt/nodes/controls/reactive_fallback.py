@@ -7,19 +7,11 @@ __all__ = ("ReactiveFallback",)
 
 from typing import ClassVar
 
-from ...errors import LogicError
 from ...status import NodeStatus
-from ..control_node import ControlNode
-from ..tree_node import NodeConfig
-
-IDLE = NodeStatus.IDLE
-RUNNING = NodeStatus.RUNNING
-SUCCESS = NodeStatus.SUCCESS
-FAILURE = NodeStatus.FAILURE
-SKIPPED = NodeStatus.SKIPPED
+from ._reactive import ReactiveNode
 
 
-class ReactiveFallback(ControlNode):
+class ReactiveFallback(ReactiveNode):
     """Ticks every child from the first one on every tick until one succeeds; fails when all
     of them fail in the same tick. Typically "goal already reached?" conditions first, then
     one asynchronous action that reaches the goal.
@@ -49,70 +41,14 @@ class ReactiveFallback(ControlNode):
     Halt: halts the RUNNING child, resets every child and forgets which child ran.
     """
 
+    _continue: ClassVar[NodeStatus] = NodeStatus.FAILURE
+    _stop: ClassVar[NodeStatus] = NodeStatus.SUCCESS
+    _label: ClassVar[str] = "ReactiveFallback"
+
     #: Raise when a second child returns RUNNING; process-wide, like BT.CPP's static flag.
     throw_if_multiple_running: ClassVar[bool] = False
-
-    def __init__(self, name: str, config: NodeConfig) -> None:
-        super().__init__(name, config)
-        #: Index of the first child that returned RUNNING since the node started, else -1.
-        self._running_child = -1
 
     @staticmethod
     def enable_exception(enable: bool) -> None:
         """Raise ``LogicError`` when more than one child returns RUNNING (off by default)."""
         ReactiveFallback.throw_if_multiple_running = enable
-
-    def tick(self) -> NodeStatus:
-        status = self.status
-        if status is not RUNNING:
-            if status is IDLE:
-                self._running_child = -1
-            self.set_status(RUNNING)
-        all_skipped = True
-        children = self.children
-        for child in children:
-            result = child.execute_tick()
-            if result is FAILURE:
-                all_skipped = False
-            elif result is RUNNING:
-                return self._on_running(child)
-            elif result is SUCCESS:
-                self.reset_children()
-                return SUCCESS
-            elif result is SKIPPED:
-                if child.status is RUNNING:
-                    child.halt_node()
-                child.reset_status()
-            else:
-                raise LogicError(f"[{self.name}]: A children should not return IDLE")
-        # reset_children(), inlined: this is the hot path of every completed run.
-        for child in children:
-            child_status = child.status
-            if child_status is not IDLE:
-                if child_status is RUNNING:
-                    child.halt_node()
-                child.reset_status()
-        return SKIPPED if all_skipped else FAILURE
-
-    def _on_running(self, running: object) -> NodeStatus:
-        children = self.children
-        index = -1
-        for position, child in enumerate(children):
-            if child is running:
-                index = position
-                continue
-            if child.status is RUNNING:
-                child.halt_node()
-            child.reset_status()
-        if self._running_child == -1:
-            self._running_child = index
-        elif self.throw_if_multiple_running and self._running_child != index:
-            raise LogicError(
-                "[ReactiveFallback]: only a single child can return RUNNING.\n"
-                "This throw can be disabled with ReactiveFallback.enable_exception(False)"
-            )
-        return RUNNING
-
-    def halt(self) -> None:
-        self._running_child = -1
-        ControlNode.halt(self)

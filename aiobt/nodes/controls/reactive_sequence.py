@@ -7,19 +7,11 @@ __all__ = ("ReactiveSequence",)
 
 from typing import ClassVar
 
-from ...errors import LogicError
 from ...status import NodeStatus
-from ..control_node import ControlNode
-from ..tree_node import NodeConfig
-
-IDLE = NodeStatus.IDLE
-RUNNING = NodeStatus.RUNNING
-SUCCESS = NodeStatus.SUCCESS
-FAILURE = NodeStatus.FAILURE
-SKIPPED = NodeStatus.SKIPPED
+from ._reactive import ReactiveNode
 
 
-class ReactiveSequence(ControlNode):
+class ReactiveSequence(ReactiveNode):
     """Ticks every child from the first one on every tick; succeeds when all of them succeed
     in the same tick. Typically conditions first, then one asynchronous action.
 
@@ -50,70 +42,14 @@ class ReactiveSequence(ControlNode):
     Halt: halts the RUNNING child, resets every child and forgets which child ran.
     """
 
+    _continue: ClassVar[NodeStatus] = NodeStatus.SUCCESS
+    _stop: ClassVar[NodeStatus] = NodeStatus.FAILURE
+    _label: ClassVar[str] = "ReactiveSequence"
+
     #: Raise when a second child returns RUNNING; process-wide, like BT.CPP's static flag.
     throw_if_multiple_running: ClassVar[bool] = False
-
-    def __init__(self, name: str, config: NodeConfig) -> None:
-        super().__init__(name, config)
-        #: Index of the first child that returned RUNNING since the node started, else -1.
-        self._running_child = -1
 
     @staticmethod
     def enable_exception(enable: bool) -> None:
         """Raise ``LogicError`` when more than one child returns RUNNING (off by default)."""
         ReactiveSequence.throw_if_multiple_running = enable
-
-    def tick(self) -> NodeStatus:
-        status = self.status
-        if status is not RUNNING:
-            if status is IDLE:
-                self._running_child = -1
-            self.set_status(RUNNING)
-        all_skipped = True
-        children = self.children
-        for child in children:
-            result = child.execute_tick()
-            if result is SUCCESS:
-                all_skipped = False
-            elif result is RUNNING:
-                return self._on_running(child)
-            elif result is FAILURE:
-                self.reset_children()
-                return FAILURE
-            elif result is SKIPPED:
-                if child.status is RUNNING:
-                    child.halt_node()
-                child.reset_status()
-            else:
-                raise LogicError(f"[{self.name}]: A children should not return IDLE")
-        # reset_children(), inlined: this is the hot path of every completed run.
-        for child in children:
-            child_status = child.status
-            if child_status is not IDLE:
-                if child_status is RUNNING:
-                    child.halt_node()
-                child.reset_status()
-        return SKIPPED if all_skipped else SUCCESS
-
-    def _on_running(self, running: object) -> NodeStatus:
-        children = self.children
-        index = -1
-        for position, child in enumerate(children):
-            if child is running:
-                index = position
-                continue
-            if child.status is RUNNING:
-                child.halt_node()
-            child.reset_status()
-        if self._running_child == -1:
-            self._running_child = index
-        elif self.throw_if_multiple_running and self._running_child != index:
-            raise LogicError(
-                "[ReactiveSequence]: only a single child can return RUNNING.\n"
-                "This throw can be disabled with ReactiveSequence.enable_exception(False)"
-            )
-        return RUNNING
-
-    def halt(self) -> None:
-        self._running_child = -1
-        ControlNode.halt(self)
