@@ -17,7 +17,7 @@ import anyio
 import anyio.lowlevel
 
 from ._context import TreeContext
-from .errors import TreeStateError
+from .errors import HaltTimeoutError, TreeStateError
 from .status import NodeStatus
 
 if TYPE_CHECKING:
@@ -106,7 +106,13 @@ class Tree:
             halt_error = error
         finally:
             # Whatever is left (the timer task, tasks of nodes already reaped) ends here.
-            await self._reap_native_tasks()
+            abandoned = await self._reap_native_tasks()
+            if abandoned and halt_error is None:
+                # Nothing is lost silently: say which tasks outlive the tree.
+                halt_error = HaltTimeoutError(
+                    f"{len(abandoned)} action task(s) ignored their cancellation and are "
+                    f"abandoned by the tree: {', '.join(abandoned)}"
+                )
             self._context.loop = None
             group.cancel_scope.cancel()
             self._context.task_group = None
@@ -125,16 +131,18 @@ class Tree:
             raise halt_error
         return None
 
-    async def _reap_native_tasks(self) -> None:
-        """Cancel and await asyncio tasks still alive (none, unless a halt timed out)."""
+    async def _reap_native_tasks(self) -> list[str]:
+        """Cancel and await asyncio tasks still alive (none, unless a halt timed out); return
+        the names of those that refused to end within the halt timeout."""
         tasks = self._context.native_tasks
         if not tasks:
-            return
+            return []
         with anyio.CancelScope(shield=True):
             for task in list(tasks):
                 task.cancel()
             with anyio.move_on_after(self._context.halt_timeout):
                 await asyncio.wait(list(tasks))
+        return [task.get_name() for task in tasks if not task.done()]
 
     @property
     def in_scope(self) -> bool:

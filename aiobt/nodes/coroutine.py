@@ -223,7 +223,7 @@ class CoroActionNode(ActionNodeBase):
         loop = context.loop
         if loop is not None:
             # asyncio: the coroutine is the task; its end is seen in a done callback.
-            task = loop.create_task(coro)
+            task = loop.create_task(coro, name=f"aiobt action {self.full_path!r}")
             run.task = task
             context.native_tasks.add(task)
             task.add_done_callback(lambda done: self._task_done(run, done))

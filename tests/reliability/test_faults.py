@@ -220,27 +220,35 @@ async def test_stubborn_action_halt_raises_halt_timeout_error() -> None:
     snapshot = TaskSnapshot()
     async with anyio.create_task_group() as group:
         group.start_soon(stubborn.release_after, 3.0)  # the safety valve; never reached
-        async with tree:
-            assert await tree.tick_once() is RUNNING
-            await anyio.sleep(0.02)
-            started = time.monotonic()
-            with pytest.raises(aiobt.HaltTimeoutError) as info:
-                await tree.halt_tree()
-            took = time.monotonic() - started
-            # Within the halt timeout (plus scheduling slack): no hang.
-            assert HALT_TIMEOUT <= took < HALT_TIMEOUT + 0.5
-            assert "'stubborn' [Stubborn]" in str(info.value)
-            assert f"halt timeout of {HALT_TIMEOUT:g} s" in str(info.value)
-            # The other node was halted and cleaned up; both _onHalted ran, the stubborn
-            # node's after its timeout expired.
-            assert log.lines == ["cleanup long"]
-            assert entries(tree) == {"long_halted": 1, "stubborn_halted": 1}
-            assert all_idle(tree)
-            assert stubborn.swallowed >= 1
-            assert not stubborn.ended.is_set()
-            if not on_asyncio():
-                # trio: the task is in the tree's nursery, which cannot close before it ends.
-                stubborn.release.set()
+        abandoned: aiobt.HaltTimeoutError | None = None
+        try:
+            async with tree:
+                assert await tree.tick_once() is RUNNING
+                await anyio.sleep(0.02)
+                started = time.monotonic()
+                with pytest.raises(aiobt.HaltTimeoutError) as info:
+                    await tree.halt_tree()
+                took = time.monotonic() - started
+                # Within the halt timeout (plus scheduling slack): no hang.
+                assert HALT_TIMEOUT <= took < HALT_TIMEOUT + 0.5
+                assert "'stubborn' [Stubborn]" in str(info.value)
+                assert f"halt timeout of {HALT_TIMEOUT:g} s" in str(info.value)
+                # The other node was halted and cleaned up; both _onHalted ran, the stubborn
+                # node's after its timeout expired.
+                assert log.lines == ["cleanup long"]
+                assert entries(tree) == {"long_halted": 1, "stubborn_halted": 1}
+                assert all_idle(tree)
+                assert stubborn.swallowed >= 1
+                assert not stubborn.ended.is_set()
+                if not on_asyncio():
+                    # trio: the task is in the tree's nursery, which cannot close before it.
+                    stubborn.release.set()
+        except aiobt.HaltTimeoutError as error:
+            abandoned = error
+        # asyncio: leaving the scope says which task it had to abandon; trio waited for it.
+        assert (abandoned is not None) == on_asyncio()
+        if abandoned is not None:
+            assert "abandoned by the tree: aiobt action 'stubborn'" in str(abandoned)
         exited = time.monotonic()
         if on_asyncio():
             # asyncio: leaving the scope cancels the task once more, waits one more halt
