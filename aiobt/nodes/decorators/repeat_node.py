@@ -6,22 +6,14 @@ __all__ = ("RepeatNode",)
 
 from typing import ClassVar, Final
 
-from ...errors import BlackboardError, LogicError
-from ...ports import PortsList, blackboard_key, input_port
+from ...ports import PortsList, input_port
 from ...status import NodeStatus
-from ..decorator_node import DecoratorNode
-from ..tree_node import NodeConfig
-
-IDLE = NodeStatus.IDLE
-RUNNING = NodeStatus.RUNNING
-SUCCESS = NodeStatus.SUCCESS
-FAILURE = NodeStatus.FAILURE
-SKIPPED = NodeStatus.SKIPPED
+from ._looping import LoopingDecorator
 
 NUM_CYCLES: Final = "num_cycles"
 
 
-class RepeatNode(DecoratorNode):
+class RepeatNode(LoopingDecorator):
     """Ticks its child until it has succeeded ``num_cycles`` times.
 
     - child SUCCESS -> the count goes up and the child is reset; with cycles left, a child
@@ -63,61 +55,7 @@ class RepeatNode(DecoratorNode):
         ),
     )
 
-    def __init__(self, name: str, config: NodeConfig) -> None:
-        super().__init__(name, config)
-        #: Successful cycles in the current run. 0 between runs.
-        self._count = 0
-        raw = config.input_ports.get(NUM_CYCLES)
-        #: `num_cycles` once read, when it is a literal (it cannot change); else None.
-        self._cycles: int | None = None
-        self._cycles_fixed = raw is not None and blackboard_key(NUM_CYCLES, raw) is None
-
-    def _read_cycles(self) -> int:
-        try:
-            cycles: int = self.get_input(NUM_CYCLES)
-        except BlackboardError:
-            raise BlackboardError(
-                f"Missing parameter [{NUM_CYCLES}] in RepeatNode", NUM_CYCLES
-            ) from None
-        if self._cycles_fixed:
-            self._cycles = cycles
-        return cycles
-
-    def tick(self) -> NodeStatus:
-        cycles = self._cycles
-        if cycles is None:
-            cycles = self._read_cycles()
-        loop = self._count < cycles or cycles == -1
-        if self.status is not RUNNING:
-            self.set_status(RUNNING)
-        child = self.child
-        while loop:
-            previous = child.status
-            result = child.execute_tick()
-            if result is SUCCESS:
-                self._count += 1
-                loop = self._count < cycles or cycles == -1
-                child.reset_status()  # completed: nothing to halt
-                context = self._context
-                if loop and previous is IDLE and context is not None:
-                    # Yield between two synchronous cycles, so the tree stays interruptible.
-                    context.emit_wake_up()
-                    return RUNNING
-            elif result is FAILURE:
-                self._count = 0
-                child.reset_status()  # completed: nothing to halt
-                return FAILURE
-            elif result is RUNNING:
-                return RUNNING
-            elif result is SKIPPED:
-                self._count = 0  # the node ends IDLE: the run is over
-                self.reset_child()
-                return SKIPPED
-            else:
-                raise LogicError(f"[{self.name}]: A children should not return IDLE")
-        self._count = 0
-        return SUCCESS
-
-    def halt(self) -> None:
-        self._count = 0
-        super().halt()
+    _continue: ClassVar[NodeStatus] = NodeStatus.SUCCESS
+    _stop: ClassVar[NodeStatus] = NodeStatus.FAILURE
+    _port: ClassVar[str] = NUM_CYCLES
+    _label: ClassVar[str] = "RepeatNode"

@@ -6,22 +6,14 @@ __all__ = ("RetryNode",)
 
 from typing import ClassVar, Final
 
-from ...errors import BlackboardError, LogicError
-from ...ports import PortsList, blackboard_key, input_port
+from ...ports import PortsList, input_port
 from ...status import NodeStatus
-from ..decorator_node import DecoratorNode
-from ..tree_node import NodeConfig
-
-IDLE = NodeStatus.IDLE
-RUNNING = NodeStatus.RUNNING
-SUCCESS = NodeStatus.SUCCESS
-FAILURE = NodeStatus.FAILURE
-SKIPPED = NodeStatus.SKIPPED
+from ._looping import LoopingDecorator
 
 NUM_ATTEMPTS: Final = "num_attempts"
 
 
-class RetryNode(DecoratorNode):
+class RetryNode(LoopingDecorator):
     """Ticks its child until it succeeds, at most ``num_attempts`` times.
 
     - child SUCCESS -> the child is reset, SUCCESS (attempts back to 0);
@@ -65,70 +57,8 @@ class RetryNode(DecoratorNode):
         ),
     )
 
-    def __init__(self, name: str, config: NodeConfig) -> None:
-        super().__init__(name, config)
-        #: Failed attempts in the current run. 0 between runs.
-        self._tries = 0
-        raw = config.input_ports.get(NUM_ATTEMPTS)
-        #: `num_attempts` once read, when it is a literal (it cannot change); else None.
-        self._attempts: int | None = None
-        self._attempts_fixed = raw is not None and blackboard_key(NUM_ATTEMPTS, raw) is None
-
-    def _read_attempts(self) -> int:
-        try:
-            attempts: int = self.get_input(NUM_ATTEMPTS)
-        except BlackboardError:
-            raise BlackboardError(
-                f"Missing parameter [{NUM_ATTEMPTS}] in RetryNode", NUM_ATTEMPTS
-            ) from None
-        if self._attempts_fixed:
-            self._attempts = attempts
-        return attempts
-
-    def tick(self) -> NodeStatus:
-        attempts = self._attempts
-        fixed = attempts is not None
-        if attempts is None:
-            attempts = self._read_attempts()
-        loop = self._tries < attempts or attempts == -1
-        if self.status is not RUNNING:
-            self.set_status(RUNNING)
-        child = self.child
-        while loop:
-            previous = child.status
-            result = child.execute_tick()
-            if result is SUCCESS:
-                self._tries = 0
-                child.reset_status()  # completed: nothing to halt
-                return SUCCESS
-            if result is FAILURE:
-                self._tries += 1
-                if not fixed:
-                    # Refreshed: a child may have changed it. A failed read keeps the value
-                    # read at the start of the tick, as in BT.CPP (contextlib.suppress would
-                    # cost a call on this path).
-                    try:  # noqa: SIM105
-                        attempts = self.get_input(NUM_ATTEMPTS)
-                    except BlackboardError:
-                        pass
-                loop = self._tries < attempts or attempts == -1
-                child.reset_status()  # completed: nothing to halt
-                context = self._context
-                if loop and previous is IDLE and context is not None:
-                    # Yield between two synchronous attempts, so the tree stays interruptible.
-                    context.emit_wake_up()
-                    return RUNNING
-            elif result is RUNNING:
-                return RUNNING
-            elif result is SKIPPED:
-                self._tries = 0  # the node ends IDLE: the run is over
-                self.reset_child()
-                return SKIPPED
-            else:
-                raise LogicError(f"[{self.name}]: A children should not return IDLE")
-        self._tries = 0
-        return FAILURE
-
-    def halt(self) -> None:
-        self._tries = 0
-        super().halt()
+    _continue: ClassVar[NodeStatus] = NodeStatus.FAILURE
+    _stop: ClassVar[NodeStatus] = NodeStatus.SUCCESS
+    _port: ClassVar[str] = NUM_ATTEMPTS
+    _label: ClassVar[str] = "RetryNode"
+    _refresh: ClassVar[bool] = True
