@@ -190,11 +190,6 @@ class CoroActionNode(ActionNodeBase):
             raise run.error
         return run.result
 
-    def _may_be_quiet(self) -> bool:
-        # A `_while` is evaluated on every tick, so such a node must always be ticked.
-        conditions = self._conditions
-        return conditions is None or conditions.while_ is None
-
     def _finish_now(self, coro: Coroutine[Any, Any, object]) -> NodeStatus:
         try:
             coro.send(None)

@@ -332,6 +332,12 @@ class TreeNode:
                 parent._child_woke(node._child_index)
             node = parent
 
+    def _may_be_quiet(self) -> bool:
+        """A RUNNING node may be quiet only without ``_while``: that one is evaluated on
+        every tick, so such a node must always be ticked."""
+        conditions = self._conditions
+        return conditions is None or conditions.while_ is None
+
     def _quiet_source(self) -> TreeNode | None:
         """For ``_forwards_quiet`` nodes: the one child this RUNNING node is waiting on."""
         return None

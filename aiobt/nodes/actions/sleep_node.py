@@ -90,12 +90,6 @@ class SleepNode(StatefulActionNode):
         self._quiet = self._may_be_quiet()
         return RUNNING
 
-    def _may_be_quiet(self) -> bool:
-        # Waiting on the timer only: ticking again changes nothing until it fires (unless a
-        # `_while`, evaluated on every tick, is attached).
-        conditions = self._conditions
-        return conditions is None or conditions.while_ is None
-
     def on_halted(self) -> None:
         self._quiet = False
         self._cancel_timer()

@@ -123,8 +123,7 @@ class ParallelAllNode(ControlNode):
             result = FAILURE if self._failure >= threshold else SUCCESS
             self._failure = 0
             return result
-        conditions = self._conditions
-        self._quiet = not active and (conditions is None or conditions.while_ is None)
+        self._quiet = not active and self._may_be_quiet()
         return RUNNING
 
     def _child_woke(self, index: int) -> None:

@@ -166,8 +166,7 @@ class ParallelNode(ControlNode):
                 self._clear()
                 self.reset_children()
                 return FAILURE
-        conditions = self._conditions
-        self._quiet = not active and (conditions is None or conditions.while_ is None)
+        self._quiet = not active and self._may_be_quiet()
         return SKIPPED if skipped == count else RUNNING
 
     def _child_woke(self, index: int) -> None:

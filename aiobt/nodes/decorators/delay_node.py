@@ -6,12 +6,12 @@ __all__ = ("DelayNode",)
 
 from typing import TYPE_CHECKING, ClassVar, Final
 
-from ...errors import BlackboardError, TreeStateError
-from ...ports import PortsList, blackboard_key, input_port
+from ...errors import TreeStateError
+from ...ports import PortsList, input_port
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
 from ..tree_node import NodeConfig
-from .timeout_node import _check_unsigned
+from ._msec_port import MsecPort
 
 if TYPE_CHECKING:
     from ..._timers import TimerHandle
@@ -66,11 +66,7 @@ class DelayNode(DecoratorNode):
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
-        _check_unsigned(config, DELAY_MSEC)
-        raw = config.input_ports.get(DELAY_MSEC)
-        #: The port once read, when it is a literal (it cannot change); else None.
-        self._msec: int | None = None
-        self._msec_fixed = raw is not None and blackboard_key(DELAY_MSEC, raw) is None
+        self._msec = MsecPort(config, DELAY_MSEC, "DelayNode")
         #: A run is in progress: its timer was armed by its first tick.
         self._started = False
         #: The timer of the current run has fired.
@@ -78,21 +74,8 @@ class DelayNode(DecoratorNode):
         # Invariant: not None only while a run is in progress and waiting.
         self._timer: TimerHandle | None = None
 
-    def _read_msec(self) -> int:
-        try:
-            msec: int = self.get_input(DELAY_MSEC)
-        except BlackboardError:
-            msec = -1
-        if msec < 0:
-            raise BlackboardError(f"Missing parameter [{DELAY_MSEC}] in DelayNode", DELAY_MSEC)
-        if self._msec_fixed:
-            self._msec = msec
-        return msec
-
     def tick(self) -> NodeStatus:
-        msec = self._msec
-        if msec is None:
-            msec = self._read_msec()
+        msec = self._msec.read(self)
         if not self._started:
             context = self._context
             if context is None:
@@ -120,11 +103,6 @@ class DelayNode(DecoratorNode):
             # ends here; the next tick waits again.
             self._started = False
         return result
-
-    def _may_be_quiet(self) -> bool:
-        # A `_while` is evaluated on every tick, so such a node must always be ticked.
-        conditions = self._conditions
-        return conditions is None or conditions.while_ is None
 
     def _on_delay(self) -> None:
         """Timer callback, in the tree's timer task."""

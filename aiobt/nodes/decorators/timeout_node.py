@@ -6,12 +6,12 @@ __all__ = ("TimeoutNode",)
 
 from typing import TYPE_CHECKING, ClassVar, Final
 
-from ...convert import convert_from_string
-from ...errors import BlackboardError, PortError, TreeStateError
-from ...ports import PortsList, blackboard_key, input_port
+from ...errors import TreeStateError
+from ...ports import PortsList, input_port
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
 from ..tree_node import NodeConfig, TreeNode
+from ._msec_port import MsecPort
 
 if TYPE_CHECKING:
     from ..._timers import TimerHandle
@@ -23,21 +23,6 @@ FAILURE = NodeStatus.FAILURE
 SKIPPED = NodeStatus.SKIPPED
 
 MSEC: Final = "msec"
-
-
-def _check_unsigned(config: NodeConfig, port: str) -> None:
-    """BT.CPP's port is ``unsigned``: a negative literal fails the load."""
-    text = config.input_ports.get(port)
-    if text is None or blackboard_key(port, text) is not None:
-        return
-    try:
-        value = convert_from_string(text, int)
-    except ValueError:
-        return  # the builder reports literals that are not integers
-    if isinstance(value, int) and value < 0:
-        raise PortError(
-            f'The port with name "{port}" and value "{text}" can not be converted to unsigned int'
-        )
 
 
 class TimeoutNode(DecoratorNode):
@@ -93,11 +78,7 @@ class TimeoutNode(DecoratorNode):
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
-        _check_unsigned(config, MSEC)
-        raw = config.input_ports.get(MSEC)
-        #: The port once read, when it is a literal (it cannot change); else None.
-        self._msec: int | None = None
-        self._msec_fixed = raw is not None and blackboard_key(MSEC, raw) is None
+        self._msec = MsecPort(config, MSEC, "TimeoutNode")
         #: A run is in progress: the deadline (if any) was armed by its first tick.
         self._started = False
         #: Set by the timer callback after it halted the child; the next tick fails.
@@ -105,21 +86,8 @@ class TimeoutNode(DecoratorNode):
         # Invariant: not None only while a run is in progress and its deadline has not passed.
         self._timer: TimerHandle | None = None
 
-    def _read_msec(self) -> int:
-        try:
-            msec: int = self.get_input(MSEC)
-        except BlackboardError:
-            msec = -1
-        if msec < 0:
-            raise BlackboardError(f"Missing parameter [{MSEC}] in TimeoutNode", MSEC)
-        if self._msec_fixed:
-            self._msec = msec
-        return msec
-
     def tick(self) -> NodeStatus:
-        msec = self._msec
-        if msec is None:
-            msec = self._read_msec()
+        msec = self._msec.read(self)
         if not self._started:
             self._started = True
             if self.status is not RUNNING:
