@@ -262,9 +262,7 @@ class CoroActionNode(ActionNodeBase):
             self._finished(run)
 
     def _finished(self, run: _Run) -> None:
-        run.done = True
-        if run.finished is not None:
-            run.finished.set()
+        run.mark_done()
         if self._run is run:
             self._wake()
             context = self._context
