@@ -1,52 +1,49 @@
-"""The state one tree shares with all its nodes: wake-up, task scope, timers, pending halts.
+"""The state one tree shares with all its nodes: wake-ups, action tasks, timers, halts.
 
 Nodes reach it as ``node._context``. It is private: users see it through ``Tree``.
+The runtime core imports one way: ``_timers``, ``_runner`` and ``_tasks`` know nothing of
+the context, the context knows nodes only through the small protocols below, and nodes
+import the context.
 """
 
 from __future__ import annotations
 
-__all__ = ("PendingTask", "TreeContext")
+__all__ = ("TreeContext",)
 
 import asyncio
-from collections import deque
+import functools
 from collections.abc import Callable, Coroutine, Mapping
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol, TypeVar
 
 import anyio
 import anyio.abc
+import anyio.lowlevel
 
-from ._timers import TimerHandle, TimerQueue
-from .errors import HaltTimeoutError, NodeExecutionError, TreeStateError
+from ._runner import SyncRunner
+from ._tasks import ActionRun, ActionTasks, create_action_tasks
+from ._tasks._base import NamedNode, wait_runs
+from ._timers import TimerHandle, TimerHeap
+from .errors import NodeExecutionError, TreeStateError
 
-if TYPE_CHECKING:
-    from .nodes.tree_node import TreeNode
-
-StatusCallback = Callable[[float, "TreeNode", Any, Any], None]
+StatusCallback = Callable[[float, Any, Any, Any], None]
+T = TypeVar("T")
 
 
-class PendingTask:
-    """A task whose node was halted: the tree awaits its end before running ``_onHalted``."""
+class _Wakeable(Protocol):
+    def _wake(self) -> None: ...
 
-    __slots__ = ("done", "error", "finished", "node")
 
-    def __init__(self, node: TreeNode) -> None:
-        self.node = node
-        self.done = False
-        #: An exception the task raised (during its cleanup, when it was halted).
-        self.error: Exception | None = None
-        #: Created only when someone waits for the end (halted tasks): most tasks never need it.
-        self.finished: anyio.Event | None = None
+class _Halt:
+    """The work of one halt: the tasks it cancelled, and what must run after their end."""
 
-    def mark_done(self) -> None:
-        self.done = True
-        if self.finished is not None:
-            self.finished.set()
+    __slots__ = ("errors", "fatal", "queue", "runs")
 
-    async def wait(self) -> None:
-        if not self.done:
-            if self.finished is None:
-                self.finished = anyio.Event()
-            await self.finished.wait()
+    def __init__(self) -> None:
+        self.runs: list[ActionRun] = []
+        #: ``_onHalted`` scripts that came after a cancelled task: they wait for its end.
+        self.queue: list[Callable[[], None]] = []
+        self.errors: list[Exception] = []
+        self.fatal: BaseException | None = None
 
 
 class TreeContext:
@@ -58,31 +55,73 @@ class TreeContext:
         #: Invariant: the same list object for the tree's whole life; nodes hold a reference.
         self.observers: list[StatusCallback] = []
         self.task_group: anyio.abc.TaskGroup | None = None
-        #: The running asyncio loop when the tree runs on asyncio: coroutine actions then run
-        #: as plain asyncio tasks (a third of the cost of a task-group task), tracked here.
+        #: The action tasks of the open scope (None outside ``async with tree``).
+        self.tasks: ActionTasks | None = None
+        #: The running asyncio loop when the tree runs on asyncio (its clock is the timers').
         self.loop: asyncio.AbstractEventLoop | None = None
-        self.native_tasks: set[asyncio.Task[Any]] = set()
-        #: Set by emit_wake_up(); cleared by whoever consumes the wake-up.
+        #: Ticks and halts run in this runner when the tree has coroutine actions, so that a
+        #: halt inside a tick can wait for a cleanup before the tick goes on.
+        self.runner = SyncRunner()
+        self.runner.on_suspend = self._suspend
+        self.runner.on_resume = self._resume
+        self.uses_runner = False
+        #: A wake-up as BT.CPP has it (a task ended, a timer fired, a node asked): kept until
+        #: a tick loop has served it, so tick_once() ticks again after a tick that returned
+        #: RUNNING while one was pending.
         self.wake_flag = False
-        #: True while the root is being ticked.
+        #: A blackboard was written from outside a tick: the waiting loops wake up, and the
+        #: next tick reads it (no re-tick of its own, as BT.CPP's blackboard has no signal).
+        self.outside_write = False
+        #: True from the start of a tick to its end (suspended or not).
         self.ticking = False
+        #: True while a tick or halt waits for the event loop (a cleanup, a first step):
+        #: wake-ups of nodes are queued in ``late_wakes`` so the tree never changes under it.
+        self.suspended = False
+        self.late_wakes: list[_Wakeable] = []
         self._wake_event: anyio.Event | None = None
-        #: Work left by halts, in order: a halted task to await, or an _onHalted to run.
-        self.pending: deque[PendingTask | Callable[[], None]] = deque()
-        #: Set while a settle() drains ``pending``; others wait for it instead of spinning.
-        self._drained: anyio.Event | None = None
-        #: An error raised outside any tick (a timer callback, a halt it caused); the next
-        #: tick raises it, so it is never lost.
+        self._halt_depth = 0
+        self._halt = _Halt()
+        #: Halts that could not wait where they happened (outside the runner): the tree
+        #: finishes them at its next tick, halt or scope exit.
+        self._unsettled: list[_Halt] = []
+        #: A native asyncio cancellation that arrived while a halt waited: raised once the
+        #: halt is over.
+        self.held_cancel: BaseException | None = None
+        #: An error raised outside any tick (a timer callback); the next tick raises it.
         self.background_error: Exception | None = None
-        self.timers = TimerQueue(self)
+        self.timers = TimerHeap()
+        self._timers_changed: anyio.Event | None = None
+        self._timers_served = False
+        #: Timer callbacks due while the runner was busy; its holder fires them.
+        self._late_timers: list[Callable[[], None]] = []
+        #: Set when the runner becomes free, for those waiting in ``run_exclusive``.
+        self._idle: anyio.Event | None = None
 
-    # -- wake-up ------------------------------------------------------------------------------
+    # -- scope --------------------------------------------------------------------------------
+    def open(self, task_group: anyio.abc.TaskGroup, loop: asyncio.AbstractEventLoop | None) -> None:
+        self.task_group = task_group
+        self.loop = loop
+        self.tasks = create_action_tasks(task_group)
+
+    def close(self) -> None:
+        self.task_group = None
+        self.tasks = None
+        self.loop = None
+        self.timers.clear()
+        self._late_timers.clear()
+        self._timers_served = False
+        self._timers_changed = None
+
+    # -- wake-ups -----------------------------------------------------------------------------
     def on_blackboard_write(self) -> None:
         """A blackboard of this tree was written by ``set``/``unset``. Outside a tick (another
         task, the user's code) that may change what a reactive node decides: wake the tree.
         Inside a tick the tick itself is the reader, so nothing is asked for."""
         if not self.ticking:
-            self.emit_wake_up()
+            self.outside_write = True
+            event = self._wake_event
+            if event is not None:
+                event.set()
 
     def emit_wake_up(self) -> None:
         """Ask the tree to tick again as soon as possible."""
@@ -91,9 +130,17 @@ class TreeContext:
         if event is not None:
             event.set()
 
+    def apply_late_wakes(self) -> None:
+        late = self.late_wakes
+        while late:
+            self.late_wakes = []
+            for node in late:
+                node._wake()
+            late = self.late_wakes
+
     async def wait_wake_up(self, at_most: float | None) -> bool:
-        """Wait until woken or ``at_most`` seconds passed; True if woken. Clears the flag."""
-        if not self.wake_flag:
+        """Wait until woken or ``at_most`` seconds passed; True if woken. Serves the wake-up."""
+        if not (self.wake_flag or self.outside_write):
             event = self._wake_event = anyio.Event()
             try:
                 if at_most is None:
@@ -103,13 +150,18 @@ class TreeContext:
                         await event.wait()
             finally:
                 self._wake_event = None
-        woken = self.wake_flag
-        self.wake_flag = False
+        woken = self.wake_flag or self.outside_write
+        self.wake_flag = self.outside_write = False
         return woken
 
+    def _suspend(self) -> None:
+        self.suspended = True
+
+    def _resume(self) -> None:
+        self.suspended = False
+
     # -- tasks and timers ---------------------------------------------------------------------
-    def spawn(self, func: Callable[..., Coroutine[Any, Any, Any]], *args: object) -> None:
-        """Start a task owned by the tree's scope."""
+    def _require_scope(self) -> anyio.abc.TaskGroup:
         group = self.task_group
         if group is None:
             raise TreeStateError(
@@ -117,18 +169,101 @@ class TreeContext:
                 "use `async with tree:` around tick_once()/tick_exactly_once(), "
                 "or call tick_while_running(), which opens the scope itself"
             )
-        group.start_soon(func, *args)
+        return group
+
+    def spawn(self, func: Callable[..., Coroutine[Any, Any, Any]], *args: object) -> None:
+        """Start a task owned by the tree's scope."""
+        self._require_scope().start_soon(func, *args)
+
+    def start_action(self, run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
+        """Start a coroutine action; return once its first step ran (when it can wait)."""
+        self._require_scope()
+        tasks = self.tasks
+        assert tasks is not None
+        run.inline = True
+        try:
+            tasks.start(run, coro)
+            if not run.started and self.runner.in_worker():
+                self.runner.wait(tasks.wait_started(run))
+        finally:
+            run.inline = False
+
+    def now(self) -> float:
+        # On asyncio, the loop's clock is what anyio.current_time() reads (virtual-time loops
+        # included), without the backend lookup anyio does on every call.
+        loop = self.loop
+        return loop.time() if loop is not None else anyio.current_time()
 
     def call_later(self, delay: float, callback: Callable[[], None]) -> TimerHandle:
-        return self.timers.call_later(delay, callback)
+        """Run ``callback`` (sync, in the timer task, never inside a tick) after ``delay`` s."""
+        handle, earliest = self.timers.push(self.now() + max(delay, 0.0), callback)
+        if not self._timers_served:
+            self.spawn(self._serve_timers)
+            self._timers_served = True
+        elif earliest and self._timers_changed is not None:
+            self._timers_changed.set()
+        return handle
 
-    async def after_timers(self) -> None:
-        """Called by the timer task after callbacks ran: finish the halts they caused."""
-        if self.pending:
+    async def _serve_timers(self) -> None:
+        timers = self.timers
+        try:
+            while True:
+                changed = self._timers_changed = anyio.Event()
+                deadline = timers.next_deadline()
+                if deadline is None:
+                    await changed.wait()
+                    continue
+                with anyio.move_on_at(deadline):
+                    await changed.wait()
+                due = timers.pop_due(self.now())
+                if not due:
+                    continue
+                if not self.uses_runner:
+                    self._fire(due)  # nothing in such a tree ever waits
+                elif self.runner.running:
+                    # A tick or halt is in progress (waiting for a cleanup): it fires these
+                    # when it is over, so that nothing changes the tree under it.
+                    self._late_timers.extend(due)
+                else:
+                    await self.run_exclusive(functools.partial(self._fire, due))
+        finally:
+            self._timers_served = False
+            self._timers_changed = None
+
+    def _fire(self, callbacks: list[Callable[[], None]]) -> None:
+        for callback in callbacks:
             try:
-                await self.settle()
-            except Exception as exc:
+                callback()
+            except Exception as exc:  # noqa: PERF203 - the next tick raises it
                 self.fail(exc)
+
+    async def run_exclusive(self, function: Callable[[], T]) -> T:
+        """Run ``function`` in the runner, after whatever runs there now (the timer task's
+        halt, a tick): one piece of the tree's code at a time. Timers that fired meanwhile
+        are fired right after it, before anyone else runs."""
+        runner = self.runner
+        while runner.running:
+            idle = self._idle
+            if idle is None:
+                idle = self._idle = anyio.Event()
+            await idle.wait()
+        try:
+            result = await runner.run(function)
+        finally:
+            try:
+                while self._late_timers:
+                    due, self._late_timers = self._late_timers, []
+                    with anyio.CancelScope(shield=True):
+                        await runner.run(functools.partial(self._fire, due))
+            finally:
+                self.suspended = False
+                if self.late_wakes:
+                    self.apply_late_wakes()
+                idle = self._idle
+                if idle is not None:
+                    self._idle = None
+                    idle.set()
+        return result
 
     def fail(self, exc: Exception) -> None:
         """Keep an error raised outside a tick for the next tick to raise; wake the tree."""
@@ -143,70 +278,113 @@ class TreeContext:
             raise error
 
     # -- halts --------------------------------------------------------------------------------
-    def defer(self, callback: Callable[[], None]) -> None:
-        """Run ``callback`` now, or after the halts still pending, to keep their order."""
-        if self.pending:
-            self.pending.append(callback)
-        else:
-            callback()
+    # A halt is everything done from the outermost ``hold_halts()`` to its ``release_halts()``
+    # (a node's halt_node(), a control halting several children). Tasks it cancels are
+    # awaited together, within one halt timeout, when it is released; the ``_onHalted``
+    # scripts that came after a cancelled task run after that, in their order. Errors are
+    # collected so that everything is halted, then the first is raised.
 
-    async def settle(self) -> None:
-        """Await every halted task (bounded by the halt timeout), then run what followed it.
+    def hold_halts(self) -> None:
+        self._halt_depth += 1
 
-        Errors are collected so that every pending halt is finished; the first is raised.
-        Shielded: a cancelled caller still gets every cleanup and ``_onHalted`` done.
-        """
-        drained = self._drained
-        if drained is not None:
-            # Another settle (the timer task, or the tree) is draining the queue: wait for it.
-            with anyio.CancelScope(shield=True):
-                await drained.wait()
-            if self.pending:
-                await self.settle()
+    def release_halts(self) -> None:
+        depth = self._halt_depth = self._halt_depth - 1
+        if depth == 0:
+            halt = self._halt
+            if halt.runs or halt.queue or halt.errors or halt.fatal is not None:
+                self._halt = _Halt()
+                self._finish(halt)
+
+    def halt_action(self, run: ActionRun) -> None:
+        """Cancel a RUNNING action's task as part of the current halt."""
+        run.cancel()
+        self._halt.runs.append(run)
+
+    def after_halts(self, callback: Callable[[], None]) -> None:
+        """Run ``callback`` now, or after the tasks this halt cancelled, to keep the order.
+
+        Its exception is kept for the end of the halt."""
+        halt = self._halt
+        if halt.runs and self._halt_depth:
+            halt.queue.append(callback)
             return
-        self._drained = drained = anyio.Event()
-        first_error: BaseException | None = None
         try:
-            with anyio.CancelScope(shield=True):
-                while self.pending:
-                    item = self.pending.popleft()
-                    try:
-                        if isinstance(item, PendingTask):
-                            await self._await_task(item)
-                        else:
-                            item()
-                    except Exception as exc:  # keep going: every halt must finish
-                        if first_error is None:
-                            first_error = exc
-        finally:
-            self._drained = None
-            drained.set()
-        if first_error is not None:
-            raise first_error
+            callback()
+        except Exception as exc:
+            halt.errors.append(exc)
+
+    def halt_failed(self, node: NamedNode, exc: Exception) -> None:
+        """A node's ``halt()`` raised: keep halting the others, report it at the end."""
+        self._halt.errors.append(wrap_error(node, exc))
+
+    def _finish(self, halt: _Halt) -> None:
+        waiting = [run for run in halt.runs if not run.done]
+        waited = False
+        if waiting:
+            if not self.runner.in_worker():
+                self._unsettled.append(halt)  # the tree finishes it (``settle``)
+                return
+            waited = True
+            try:
+                self.runner.wait(wait_runs(waiting, self.halt_timeout))
+            except BaseException as exc:  # a native cancellation held back by the wait
+                self.held_cancel = exc
+        self._complete(halt)
+        if waited and self.ticking:
+            # No node is ticked after a cancellation that came while the halt waited.
+            held = self.held_cancel
+            if held is not None:
+                self.held_cancel = None
+                raise held
+            self.runner.wait(anyio.lowlevel.checkpoint_if_cancelled())
+
+    def _complete(self, halt: _Halt) -> None:
+        errors = halt.errors
+        for run in halt.runs:
+            if run.fatal is not None and halt.fatal is None:
+                halt.fatal = run.fatal
+            if run.error is not None:
+                errors.append(wrap_error(run.node, run.error))
+            elif not run.done:
+                errors.append(run.timeout_error(self.halt_timeout))
+                run.given_up = True
+        for callback in halt.queue:
+            try:
+                callback()
+            except Exception as exc:  # noqa: PERF203 - every callback must run
+                errors.append(exc)
+        if halt.fatal is not None:
+            raise halt.fatal
+        if errors:
+            raise errors[0]
 
     @property
-    def settling(self) -> bool:
-        """True while halted tasks are being awaited (by the tree or the timer task)."""
-        return self._drained is not None
+    def unsettled(self) -> bool:
+        return bool(self._unsettled)
 
-    async def _await_task(self, item: PendingTask) -> None:
-        if not item.done:
-            with anyio.move_on_after(self.halt_timeout):
-                await item.wait()
-        node = item.node
-        if item.error is not None:
-            raise self.wrap_halt_error(node, item.error)
-        if not item.done:
-            raise HaltTimeoutError(
-                f"node '{node.full_path}' [{node.registration_id}] was halted but its task did "
-                f"not finish within the halt timeout of {self.halt_timeout:g} s: does it catch "
-                "the cancellation and keep running?"
-            )
+    async def settle(self) -> None:
+        """Finish the halts that happened outside the runner: await their tasks, then run
+        what followed them. Shielded; the first error is raised once all are done."""
+        first: Exception | None = None
+        while self._unsettled:
+            halt = self._unsettled.pop(0)
+            try:
+                await wait_runs([run for run in halt.runs if not run.done], self.halt_timeout)
+            except BaseException as exc:
+                self.held_cancel = exc
+            try:
+                self._complete(halt)
+            except Exception as exc:
+                if first is None:
+                    first = exc
+        if first is not None:
+            raise first
 
-    @staticmethod
-    def wrap_halt_error(node: TreeNode, exc: Exception) -> Exception:
-        if isinstance(exc, NodeExecutionError):
-            return exc
-        wrapped = NodeExecutionError(node.full_path, node.registration_id, node.name, str(exc))
-        wrapped.__cause__ = exc
-        return wrapped
+
+def wrap_error(node: NamedNode, exc: Exception) -> Exception:
+    """``exc`` as the ``NodeExecutionError`` naming ``node`` (unless it already names one)."""
+    if isinstance(exc, NodeExecutionError):
+        return exc
+    wrapped = NodeExecutionError(node.full_path, node.registration_id, node.name, str(exc))
+    wrapped.__cause__ = exc
+    return wrapped

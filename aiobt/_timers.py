@@ -1,31 +1,32 @@
-"""One timer heap per tree, served by a single task: Sleep, Delay and Timeout use no threads.
+"""The timer heap of one tree: Sleep, Delay and Timeout deadlines, with no threads.
 
-Each timer is a heap entry; one task sleeps until the earliest deadline, fires what is due
-and goes back to sleep. 10,000 armed timers cost 10,000 heap entries and one sleeping task.
-Deadlines use ``anyio.current_time()``, so trio's ``MockClock`` and virtual-time loops apply.
+A passive data structure: it knows nothing of tasks or of the tree. The tree's context runs
+one task that sleeps until ``next_deadline()`` and fires what ``pop_due()`` returns, so
+10,000 armed timers cost 10,000 heap entries and one sleeping task.
 """
 
 from __future__ import annotations
 
-__all__ = ("TimerHandle", "TimerQueue")
+__all__ = ("TimerHandle", "TimerHeap")
 
 import heapq
 import itertools
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import Final
 
-import anyio
-
-if TYPE_CHECKING:
-    from ._context import TreeContext
+#: A heap with more cancelled entries than this, and more cancelled than live ones, is
+#: rebuilt without them: a long Timeout around fast children, run 50,000 times, must not
+#: leave 50,000 dead entries behind until their far deadline.
+_COMPACT_AT: Final = 64
 
 
 class TimerHandle:
     """A scheduled callback; ``cancel()`` makes sure it never runs."""
 
-    __slots__ = ("callback", "deadline")
+    __slots__ = ("_heap", "callback", "deadline")
 
-    def __init__(self, deadline: float, callback: Callable[[], None]) -> None:
+    def __init__(self, heap: TimerHeap, deadline: float, callback: Callable[[], None]) -> None:
+        self._heap: TimerHeap | None = heap
         self.deadline = deadline
         self.callback: Callable[[], None] | None = callback
 
@@ -34,71 +35,74 @@ class TimerHandle:
         return self.callback is None
 
     def cancel(self) -> None:
-        # Lazy deletion: the entry stays in the heap and is dropped when it reaches the top.
-        self.callback = None
+        if self.callback is not None:
+            self.callback = None
+            heap = self._heap
+            if heap is not None:
+                self._heap = None
+                heap._cancelled_one()
 
 
-class TimerQueue:
-    """The timers of one tree. Callbacks run in the timer task, never inside a tick."""
+class TimerHeap:
+    """Deadlines in order. Entries are ``(deadline, sequence, handle)`` tuples: they compare
+    in C, and the sequence keeps FIFO order among equal deadlines."""
 
-    def __init__(self, context: TreeContext) -> None:
-        self._context = context
-        #: (deadline, sequence, handle): tuples compare in C, the sequence keeps FIFO order.
-        self._heap: list[tuple[float, int, TimerHandle]] = []
+    def __init__(self) -> None:
+        self._entries: list[tuple[float, int, TimerHandle]] = []
         self._counter = itertools.count()
-        self._changed: anyio.Event | None = None
-        self._serving = False
+        #: Entries whose handle was cancelled but that are still in ``_entries``.
+        self._cancelled = 0
 
-    def _now(self) -> float:
-        # On asyncio, the loop's clock is what anyio.current_time() reads (virtual-time loops
-        # included), without the backend lookup anyio does on every call.
-        loop = self._context.loop
-        return loop.time() if loop is not None else anyio.current_time()
+    def __len__(self) -> int:
+        """Live (not cancelled) timers."""
+        return len(self._entries) - self._cancelled
 
-    def call_later(self, delay: float, callback: Callable[[], None]) -> TimerHandle:
-        """Run ``callback`` (sync, in the timer task) ``delay`` seconds from now."""
-        deadline = self._now() + max(delay, 0.0)
-        handle = TimerHandle(deadline, callback)
-        heap = self._heap
-        earliest = not heap or deadline < heap[0][0]
-        heapq.heappush(heap, (deadline, next(self._counter), handle))
-        if not self._serving:
-            self._serving = True
-            self._context.spawn(self._serve)
-        elif earliest and self._changed is not None:
-            self._changed.set()
-        return handle
+    @property
+    def entries(self) -> int:
+        """Heap entries, cancelled ones included (what the heap holds in memory)."""
+        return len(self._entries)
 
-    def reset(self) -> None:
-        """Forget every timer (the tree's scope closed and its timer task is gone)."""
-        self._heap.clear()
-        self._serving = False
-        self._changed = None
+    def push(self, deadline: float, callback: Callable[[], None]) -> tuple[TimerHandle, bool]:
+        """Add a timer; also return whether it is now the earliest one."""
+        handle = TimerHandle(self, deadline, callback)
+        entries = self._entries
+        earliest = not entries or deadline < entries[0][0]
+        heapq.heappush(entries, (deadline, next(self._counter), handle))
+        return handle, earliest
 
-    async def _serve(self) -> None:
-        heap = self._heap
-        try:
-            while True:
-                while heap and heap[0][2].callback is None:
-                    heapq.heappop(heap)
-                changed = self._changed = anyio.Event()
-                if not heap:
-                    await changed.wait()
-                    continue
-                with anyio.move_on_at(heap[0][0]):
-                    await changed.wait()
-                now = self._now()
-                fired = False
-                while heap and heap[0][0] <= now:
-                    callback = heapq.heappop(heap)[2].callback
-                    if callback is not None:
-                        fired = True
-                        try:
-                            callback()
-                        except Exception as exc:  # the tree raises it at its next tick
-                            self._context.fail(exc)
-                if fired:
-                    await self._context.after_timers()
-        finally:
-            self._serving = False
-            self._changed = None
+    def next_deadline(self) -> float | None:
+        """The earliest live deadline, dropping cancelled entries on top."""
+        entries = self._entries
+        while entries and entries[0][2].callback is None:
+            heapq.heappop(entries)
+            self._cancelled -= 1
+        return entries[0][0] if entries else None
+
+    def pop_due(self, now: float) -> list[Callable[[], None]]:
+        """Remove and return the callbacks of every live timer due at ``now``, in order."""
+        entries = self._entries
+        due: list[Callable[[], None]] = []
+        while entries and entries[0][0] <= now:
+            handle = heapq.heappop(entries)[2]
+            callback = handle.callback
+            if callback is None:
+                self._cancelled -= 1
+            else:
+                handle.callback = None
+                handle._heap = None
+                due.append(callback)
+        return due
+
+    def clear(self) -> None:
+        for entry in self._entries:
+            entry[2]._heap = None
+        self._entries.clear()
+        self._cancelled = 0
+
+    def _cancelled_one(self) -> None:
+        self._cancelled += 1
+        cancelled = self._cancelled
+        if cancelled > _COMPACT_AT and cancelled * 2 > len(self._entries):
+            self._entries = [entry for entry in self._entries if entry[2].callback is not None]
+            heapq.heapify(self._entries)
+            self._cancelled = 0

@@ -17,6 +17,7 @@ import anyio
 import anyio.lowlevel
 
 from ._context import TreeContext
+from ._tasks import ActionRun
 from .errors import HaltTimeoutError, TreeStateError
 from .status import NodeStatus
 
@@ -48,6 +49,19 @@ def _running_asyncio_loop() -> asyncio.AbstractEventLoop | None:
     return loop if asyncio.current_task() is not None else None
 
 
+def _late_tasks_error(late: list[ActionRun], halt_timeout: float) -> HaltTimeoutError:
+    def fate(run: ActionRun) -> str:
+        if run.abandoned:
+            return "its coroutine was closed: it kept ignoring its cancellation"
+        return "waited for until it ended"
+
+    return HaltTimeoutError(
+        f"{len(late)} action task(s) did not end within the halt timeout of {halt_timeout:g} s "
+        "when the tree's scope closed: "
+        + "; ".join(f"node '{run.node.full_path}', task {run.name!r} ({fate(run)})" for run in late)
+    )
+
+
 class _Mode(enum.Enum):
     EXACTLY_ONCE = 0
     ONCE = 1
@@ -77,7 +91,9 @@ class Tree:
         self.subtrees = subtrees
         self._context = context
         self._group_cm: anyio.abc.TaskGroup | None = None
-        self._scope_depth = 0
+        context.uses_runner = any(
+            getattr(type(node), "_needs_runner", False) for info in subtrees for node in info.nodes
+        ) or getattr(type(root), "_needs_runner", False)
 
     # -- scope --------------------------------------------------------------------------------
     async def __aenter__(self) -> Tree:
@@ -86,8 +102,7 @@ class Tree:
         group = anyio.create_task_group()
         await group.__aenter__()
         self._group_cm = group
-        self._context.task_group = group
-        self._context.loop = _running_asyncio_loop()
+        self._context.open(group, _running_asyncio_loop())
         return self
 
     async def __aexit__(
@@ -98,6 +113,7 @@ class Tree:
     ) -> bool | None:
         group = self._group_cm
         assert group is not None
+        context = self._context
         halt_error: BaseException | None = None
         try:
             with anyio.CancelScope(shield=True):
@@ -105,44 +121,33 @@ class Tree:
         except Exception as error:  # reported after the scope is closed, unless one is flying
             halt_error = error
         finally:
-            # Whatever is left (the timer task, tasks of nodes already reaped) ends here.
-            abandoned = await self._reap_native_tasks()
-            if abandoned and halt_error is None:
-                # Nothing is lost silently: say which tasks outlive the tree.
-                halt_error = HaltTimeoutError(
-                    f"{len(abandoned)} action task(s) ignored their cancellation and are "
-                    f"abandoned by the tree: {', '.join(abandoned)}"
-                )
-            self._context.loop = None
-            group.cancel_scope.cancel()
-            self._context.task_group = None
-            self._context.timers.reset()
+            # Nothing outlives the scope: tasks still finishing a cleanup (a halt that timed
+            # out) are waited for; those that ignore their cancellation beyond the halt
+            # timeout have their coroutine closed (docs/design.md, "Halt timeout").
+            tasks = context.tasks
+            late = []
+            if tasks is not None:
+                with anyio.CancelScope(shield=True):
+                    late = await tasks.close(context.halt_timeout)
+            if late and halt_error is None:
+                halt_error = _late_tasks_error(late, context.halt_timeout)
+            group.cancel_scope.cancel()  # the timer task
+            context.close()
             self._group_cm = None
-            try:
-                if exc is not None and not isinstance(exc, anyio.get_cancelled_exc_class()):
-                    # Our tasks never raise, so the group has nothing to add: let the user's
-                    # exception leave `async with tree:` as it is, not inside an ExceptionGroup.
-                    await group.__aexit__(None, None, None)
-                else:
-                    await group.__aexit__(exc_type, exc, tb)
-            finally:
-                self._context.task_group = None
-        if halt_error is not None and exc is None:
-            raise halt_error
+            if exc is not None and not isinstance(exc, anyio.get_cancelled_exc_class()):
+                # Our tasks never raise, so the group has nothing to add: let the user's
+                # exception leave `async with tree:` as it is, not inside an ExceptionGroup.
+                await group.__aexit__(None, None, None)
+            else:
+                await group.__aexit__(exc_type, exc, tb)
+        held = context.held_cancel
+        context.held_cancel = None
+        if exc is None:
+            if held is not None:
+                raise held
+            if halt_error is not None:
+                raise halt_error
         return None
-
-    async def _reap_native_tasks(self) -> list[str]:
-        """Cancel and await asyncio tasks still alive (none, unless a halt timed out); return
-        the names of those that refused to end within the halt timeout."""
-        tasks = self._context.native_tasks
-        if not tasks:
-            return []
-        with anyio.CancelScope(shield=True):
-            for task in list(tasks):
-                task.cancel()
-            with anyio.move_on_after(self._context.halt_timeout):
-                await asyncio.wait(list(tasks))
-        return [task.get_name() for task in tasks if not task.done()]
 
     @property
     def in_scope(self) -> bool:
@@ -163,7 +168,8 @@ class Tree:
         return await self._tick_root(_Mode.EXACTLY_ONCE, 0.0)
 
     async def tick_once(self) -> NodeStatus:
-        """Tick the root, and again at once while it is RUNNING and a node asked for it."""
+        """Tick the root, and again at once while it is RUNNING and a wake-up is pending
+        (one asked for before or during the tick, as BT.CPP's ``tickOnce``)."""
         self._require_scope("tick_once")
         return await self._tick_root(_Mode.ONCE, 0.0)
 
@@ -195,28 +201,22 @@ class Tree:
     async def _tick_root(self, mode: _Mode, sleep: float | None) -> NodeStatus:
         context = self._context
         root = self.root_node
+        in_runner = context.uses_runner
         status = IDLE
         try:
-            if context.pending or context.settling:
+            if context.unsettled:
                 await context.settle()
             context.raise_background_error()
             while True:
-                status = self._tick_root_once()
-                if context.pending or context.settling:
-                    await context.settle()
+                status = await self._tick_in_runner() if in_runner else self._tick_now()
                 if mode is not _Mode.EXACTLY_ONCE:
                     reticks = 0
                     while status is RUNNING and context.wake_flag and reticks < MAX_RETICKS:
+                        context.wake_flag = False
                         reticks += 1
                         if reticks % _RETICKS_PER_CHECKPOINT == 0:
                             await anyio.lowlevel.checkpoint()
-                        else:
-                            # A settle above was shielded: a cancellation that came meanwhile
-                            # must stop us before the next tick starts anything new.
-                            await anyio.lowlevel.checkpoint_if_cancelled()
-                        status = self._tick_root_once()
-                        if context.pending or context.settling:
-                            await context.settle()
+                        status = await self._tick_in_runner() if in_runner else self._tick_now()
                 if status is SUCCESS or status is FAILURE:
                     root.reset_status()
                 if status is IDLE:
@@ -229,7 +229,7 @@ class Tree:
                     # tree: no polling, no CPU.
                     await context.wait_wake_up(None)
                 elif sleep is not None and sleep <= 0:
-                    context.wake_flag = False
+                    context.wake_flag = context.outside_write = False
                     await anyio.lowlevel.checkpoint()
                 else:
                     await context.wait_wake_up(
@@ -238,25 +238,30 @@ class Tree:
                 # A wake-up and the caller's cancellation can come in the same loop step;
                 # the cancellation wins: no new tick (which could start a new action) after it.
                 await anyio.lowlevel.checkpoint_if_cancelled()
-                if context.pending or context.settling:
+                if context.unsettled:
                     await context.settle()
         except BaseException:
             # The tree is halted before any error or cancellation leaves it: every RUNNING
-            # node is halted, its task reaped and its _onHalted run (docs/differences.md).
+            # node is halted, its task's cleanup awaited and its _onHalted run
+            # (docs/differences.md).
             with anyio.CancelScope(shield=True):
                 await self._halt_everything(suppress=True)
+            context.held_cancel = None  # the exception in flight is what leaves
             raise
 
-    def _tick_root_once(self) -> NodeStatus:
+    def _tick_now(self) -> NodeStatus:
+        """A tick of a tree without coroutine actions: nothing in it ever waits."""
         context = self._context
-        # This tick serves every wake-up asked for before it; only those asked for during
-        # or after it make tick_once() tick again.
-        context.wake_flag = False
+        context.outside_write = False  # this tick reads what was written before it
         context.ticking = True
         try:
             return self.root_node.execute_tick()
         finally:
             context.ticking = False
+
+    async def _tick_in_runner(self) -> NodeStatus:
+        """A tick that may wait (a halted task's cleanup, an action's first step)."""
+        return await self._context.run_exclusive(self._tick_now)
 
     # -- halting ------------------------------------------------------------------------------
     async def halt_tree(self) -> None:
@@ -265,18 +270,42 @@ class Tree:
         Differs from BT.CPP: ``_onHalted`` runs once, only on nodes that were RUNNING.
         """
         self._require_scope("halt_tree")
+        context = self._context
         with anyio.CancelScope(shield=True):
             await self._halt_everything()
+        held = context.held_cancel
+        if held is not None:
+            context.held_cancel = None
+            raise held
 
     async def _halt_everything(self, *, suppress: bool = False) -> None:
         context = self._context
+        error: Exception | None = None
+        try:
+            if context.unsettled:
+                await context.settle()
+        except Exception as exc:
+            error = exc
+        try:
+            if context.uses_runner:
+                await context.run_exclusive(self._halt_all)
+            else:
+                self._halt_all()
+        except Exception as exc:
+            error = error or exc
+        if error is not None and not suppress:
+            raise error
+
+    def _halt_all(self) -> None:
+        """One halt of the whole tree: the root, then whatever its halt did not reach (a node
+        left RUNNING or completed under an idle parent). The builder's per-subtree lists are
+        in pre-order, parents before children, and much cheaper to walk than the tree."""
+        context = self._context
+        context.hold_halts()
         try:
             root = self.root_node
             if root.status is RUNNING:
                 root.halt_node()
-            # Whatever the root's halt did not reach (a node left RUNNING or completed under
-            # an idle parent). The builder's per-subtree lists are in pre-order: parents
-            # before children, and much cheaper to walk than the tree itself.
             for info in self.subtrees:
                 for node in info.nodes:
                     status = node.status
@@ -285,15 +314,8 @@ class Tree:
                     elif status is not IDLE:
                         node.reset_status()
             root.reset_status()
-        except Exception:
-            if not suppress:
-                await context.settle()
-                raise
-        try:
-            await context.settle()
-        except Exception:
-            if not suppress:
-                raise
+        finally:
+            context.release_halts()
 
     # -- accessors ----------------------------------------------------------------------------
     def root_blackboard(self) -> Blackboard:

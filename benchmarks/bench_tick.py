@@ -5,7 +5,10 @@ Trees, each with Python leaves that succeed:
   deep   a chain of 400 nested Sequences over one leaf (401 nodes per tick);
   leaf   one leaf (1 node per tick: the fixed cost of a tick).
 ``wide+pre`` is ``wide`` with a ``_skipIf="false"`` pre-condition and a ``_post`` script on
-every leaf in aiobt and BT.CPP (py_trees has no equivalent).
+every leaf in aiobt and BT.CPP (py_trees has no equivalent). ``wide/runner`` is ``wide``
+ticked through the greenlet runner, as every tree holding a coroutine action is (so that a
+halt inside the tick can wait for a cleanup): the runner's cost per tick, spread over 1,011
+nodes; the peers' column is their plain ``wide``.
 
 Prints microseconds per node-tick and the ratios. Run: ``python benchmarks/bench_tick.py``.
 """
@@ -44,6 +47,7 @@ TREES: dict[str, tuple[str, int]] = {
     "deep": (_xml_deep(PLAIN_LEAF), 401),
     "leaf": (_wrap(PLAIN_LEAF), 1),
     "wide+pre": (_xml_wide(PRE_LEAF), 1011),
+    "wide/runner": (_xml_wide(PLAIN_LEAF), 1011),
 }
 
 
@@ -62,10 +66,11 @@ class Leaf(aiobt.SyncActionNode):
         return aiobt.NodeStatus.SUCCESS
 
 
-def bench_aiobt(xml: str, nodes: int) -> float:
+def bench_aiobt(xml: str, nodes: int, *, in_runner: bool = False) -> float:
     factory = aiobt.BehaviorTreeFactory()
     factory.register_node_type("Leaf", Leaf)
     tree = factory.create_tree_from_text(xml)
+    tree._context.uses_runner = in_runner
     tree.root_blackboard().set("n", 0)
 
     async def main() -> float:
@@ -155,7 +160,7 @@ def main() -> None:
         f"{'tree':<10} {'aiobt':>8} {'py_trees':>8} {'BT.CPP':>8} {'/py_trees':>9} {'/BT.CPP':>7}"
     )
     for shape, (xml, nodes) in TREES.items():
-        ours = bench_aiobt(xml, nodes)
+        ours = bench_aiobt(xml, nodes, in_runner=shape.endswith("/runner"))
         pyt = None if shape.endswith("+pre") else bench_py_trees(shape, nodes)
         cpp = bench_btcpp(xml, nodes)
         print(

@@ -42,13 +42,19 @@ class ControlNode(TreeNode):
         self.reset_status()
 
     def reset_children(self) -> None:
-        """Halt every RUNNING child (running its ``_onHalted``), then reset every child."""
-        for child in self.children:
-            status = child.status
-            if status is not IDLE:
-                if status is RUNNING:
-                    child.halt_node()
-                child.reset_status()
+        """Halt every RUNNING child (running its ``_onHalted``), then reset every child.
+
+        One halt for all of them: their tasks' cleanups are awaited together."""
+        self._hold_halts()
+        try:
+            for child in self.children:
+                status = child.status
+                if status is not IDLE:
+                    if status is RUNNING:
+                        child.halt_node()
+                    child.reset_status()
+        finally:
+            self._release_halts()
 
     def halt_child(self, index: int) -> None:
         """Halt child ``index`` if RUNNING, then reset it."""
@@ -58,6 +64,10 @@ class ControlNode(TreeNode):
         child.reset_status()
 
     def halt_children(self, first: int) -> None:
-        """``halt_child`` for every child from ``first`` on."""
-        for index in range(first, len(self.children)):
-            self.halt_child(index)
+        """``halt_child`` for every child from ``first`` on, as one halt."""
+        self._hold_halts()
+        try:
+            for index in range(first, len(self.children)):
+                self.halt_child(index)
+        finally:
+            self._release_halts()

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 __all__ = ("Conditions", "NodeConfig", "TreeNode")
 
+import functools
 import time
 from collections.abc import Callable, Iterator, Mapping
 from typing import TYPE_CHECKING, Any, ClassVar
@@ -274,25 +275,48 @@ class TreeNode:
     def halt_node(self) -> None:
         """Halt the node (``halt()``), then run its ``_onHalted`` if it was RUNNING.
 
-        When a task of this subtree is still finishing its cleanup, ``_onHalted`` waits for
-        it: the tree runs it right after the cleanup (see ``TreeContext.defer``).
+        Inside a tree this is one halt (``TreeContext.hold_halts``): the tasks it cancels
+        are awaited, within the halt timeout, before it returns, and an ``_onHalted`` that
+        comes after a cancelled task runs after that task's cleanup. A ``halt()`` that
+        raises does not stop the others: the first error is raised at the end.
         """
+        context = self._context
         was_running = self.status is RUNNING
-        self.halt()
         conditions = self._conditions
-        if was_running and conditions is not None and conditions.on_halted is not None:
-            script = conditions.on_halted
-            context = self._context
-            if context is None:
-                self._run_script(script)
-            else:
-                context.defer(lambda: self._run_on_halted(script))
+        script = conditions.on_halted if conditions is not None and was_running else None
+        if context is None:
+            self.halt()
+            if script is not None:
+                self._run_on_halted(script)
+            return
+        context.hold_halts()
+        try:
+            try:
+                self.halt()
+            except Exception as exc:
+                context.halt_failed(self, exc)
+                self.reset_status()
+            if script is not None:
+                context.after_halts(functools.partial(self._run_on_halted, script))
+        finally:
+            context.release_halts()
 
     def _run_on_halted(self, script: Script) -> None:
         try:
             self._run_script(script)
         except Exception as exc:
             raise self._wrap(exc) from exc
+
+    def _hold_halts(self) -> None:
+        """Start one halt of several children (see ``halt_node``)."""
+        context = self._context
+        if context is not None:
+            context.hold_halts()
+
+    def _release_halts(self) -> None:
+        context = self._context
+        if context is not None:
+            context.release_halts()
 
     # -- status -------------------------------------------------------------------------------
     def set_status(self, status: NodeStatus) -> None:
@@ -323,7 +347,14 @@ class TreeNode:
 
     def _wake(self) -> None:
         """Something this quiet node waits for happened: make it and its quiet ancestors
-        tickable again, telling each parent which child woke."""
+        tickable again, telling each parent which child woke.
+
+        While a tick waits (for a halted task's cleanup) the tree must not change under it:
+        the wake-up is applied when that tick is over."""
+        context = self._context
+        if context is not None and context.suspended:
+            context.late_wakes.append(self)
+            return
         node: TreeNode | None = self
         while node is not None and node._quiet:
             node._quiet = False

@@ -7,7 +7,8 @@ there from outside (like a caller whose ``move_on_after`` expired), and checks a
 * every node that was RUNNING was halted exactly once: no node is left RUNNING, none went
   from RUNNING to IDLE without a halt, and its ``on_halted``/``_onHalted`` ran once per halt;
 * the cleanup of a halted coroutine action finished before the ``_onHalted`` of the node and
-  of its ancestors ran;
+  of its ancestors ran, and before any node was ticked again (a halt inside a tick waits for
+  it; only a task the tree gave up on, past its halt timeout, may still be running);
 * no task is left: every action coroutine ended, the tree's scope is closed, and no task
   started during the run is still alive (asyncio: ``asyncio.all_tasks()``; trio: the task
   tree);
@@ -242,6 +243,10 @@ class _Tap:
         self.ended = False
         #: The node was halted while this coroutine ran: its end is the end of the cleanup.
         self.halted = False
+        #: The coroutine began once the cancellation had been requested.
+        self.late = False
+        #: The run the node made for this coroutine (its ``given_up`` says a halt timed out).
+        self.run_state: Any = getattr(node, "_run", None)
 
     async def run(self) -> object:
         return await self
@@ -252,6 +257,7 @@ class _Tap:
         coro = self.coro
         cancelled = anyio.get_cancelled_exc_class()
         self.started = True
+        self.late = probe.cancel_requested
         probe.log(f"{path}: coroutine started")
         if probe.forbid_late_starts and probe.cancel_requested:
             probe.problem(
@@ -379,6 +385,7 @@ class _Probe:
         original = node.execute_tick
 
         def execute_tick() -> NodeStatus:
+            self._check_no_cleanup_running(node)
             number = 0
             if is_root:
                 self.ticks += 1
@@ -399,6 +406,17 @@ class _Probe:
             return status
 
         return execute_tick
+
+    def _check_no_cleanup_running(self, ticked: TreeNode) -> None:
+        for tap in self.live.values():
+            if tap.halted and not tap.ended:
+                run = tap.run_state
+                if run is not None and getattr(run, "given_up", False):
+                    continue  # its halt timed out (HaltTimeoutError): the tree went on
+                self.problem(
+                    f"'{ticked.full_path}' was ticked while the cleanup of the halted "
+                    f"coroutine of '{tap.node.full_path}' was still running"
+                )
 
     def _wrap_halt(self, node: TreeNode, state: _NodeState) -> Callable[[], None]:
         original = node.halt_node
@@ -462,7 +480,15 @@ class _Probe:
 
     def changed(self, node: TreeNode, prev: NodeStatus, status: NodeStatus) -> None:
         self.log(f"{node.full_path} {prev.name}->{status.name}")
-        if self.forbid_late_starts and self.cancel_requested and prev is IDLE and status is RUNNING:
+        tap = self.live.get(node)
+        started_before = tap is not None and tap.started and not tap.late
+        if (
+            self.forbid_late_starts
+            and self.cancel_requested
+            and prev is IDLE
+            and status is RUNNING
+            and not started_before  # its coroutine began before: the start ends, no new one
+        ):
             self.problem(
                 f"'{node.full_path}' was started (IDLE->RUNNING, tick {self.ticks}) after the "
                 "cancellation had been requested"
@@ -510,6 +536,9 @@ def _describe(error: BaseException | None) -> str:
     """``Type: message``; the leaves of an exception group, which say what happened."""
     if error is None:
         return "nothing"
+    if isinstance(error, anyio.get_cancelled_exc_class()):
+        # Its message names tasks by address (trio): traces must compare equal across runs.
+        return type(error).__name__
     if _children(error):
         leaves: list[BaseException] = []
         stack: list[BaseException] = [error]

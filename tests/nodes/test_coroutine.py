@@ -11,7 +11,6 @@ import pytest
 
 import aiobt
 from aiobt import NodeStatus
-from aiobt.nodes.coroutine import may_suspend
 
 RUNNING = NodeStatus.RUNNING
 SUCCESS = NodeStatus.SUCCESS
@@ -31,9 +30,45 @@ async def with_await(node: Any) -> bool:
     return True
 
 
-def test_may_suspend_reads_the_bytecode() -> None:
-    assert not may_suspend(no_await)
-    assert may_suspend(with_await)
+async def await_not_taken(node: Any) -> bool:
+    if node.name == "never":
+        await anyio.sleep(1)
+    return True
+
+
+@pytest.mark.parametrize("function", [no_await, await_not_taken])
+async def test_an_action_that_does_not_suspend_finishes_in_the_tick_that_starts_it(
+    function: Any,
+) -> None:
+    """Whatever its code looks like: an await on a path not taken changes nothing."""
+    factory = aiobt.BehaviorTreeFactory()
+    factory.register_simple_action("Act", function)
+    tree = factory.create_tree_from_text(
+        wrap('<Sequence><Act name="a"/><Act name="b"/></Sequence>')
+    )
+    async with tree:
+        assert await tree.tick_exactly_once() is SUCCESS
+
+
+async def test_running_means_started_so_a_halt_right_after_runs_the_cleanup() -> None:
+    factory = aiobt.BehaviorTreeFactory()
+    events: list[str] = []
+
+    async def act(node: Any) -> bool:
+        events.append("started")
+        try:
+            await anyio.sleep(10)
+        finally:
+            events.append("cleanup")
+        return True
+
+    factory.register_simple_action("Act", act)
+    tree = factory.create_tree_from_text(wrap("<Act/>"))
+    async with tree:
+        assert await tree.tick_exactly_once() is RUNNING
+        assert events == ["started"]
+        await tree.halt_tree()
+        assert events == ["started", "cleanup"]
 
 
 async def test_coroutine_without_await_finishes_in_the_same_tick() -> None:

@@ -3,7 +3,9 @@
 * an action that raises -> ``NodeExecutionError`` naming the node's full path, the original
   exception as ``__cause__``; the rest of the tree halted first (cleanups, ``_onHalted``);
 * an action that catches the cancellation and keeps awaiting -> ``HaltTimeoutError`` after the
-  halt timeout; what then happens to that task differs by backend (see below);
+  halt timeout, then its coroutine is closed at its next cancellation (both backends);
+* a shielded cleanup longer than the halt timeout -> ``HaltTimeoutError``, the cleanup runs to
+  its end, and the scope's exit waits for it;
 * an action that blocks the event loop for 100 ms -> the tree completes; everything else on
   the loop, timers included, is late by that much;
 * an ``_onHalted`` script that fails -> ``NodeExecutionError`` naming that node, raised after
@@ -213,6 +215,10 @@ _STUBBORN_TREE = wrap(
 
 
 async def test_stubborn_action_halt_raises_halt_timeout_error() -> None:
+    """The same on both backends: ``halt_tree()`` returns after the halt timeout with
+    ``HaltTimeoutError`` naming the node and its task; every ``_onHalted`` ran; the task, given
+    up, has its coroutine closed at its next cancellation (its ``finally`` runs), so nothing
+    is left running, inside the scope or out of it."""
     log = Log()
     factory = make_factory(log)
     stubborn = Stubborn(factory, log)
@@ -220,78 +226,53 @@ async def test_stubborn_action_halt_raises_halt_timeout_error() -> None:
     snapshot = TaskSnapshot()
     async with anyio.create_task_group() as group:
         group.start_soon(stubborn.release_after, 3.0)  # the safety valve; never reached
-        abandoned: aiobt.HaltTimeoutError | None = None
-        try:
-            async with tree:
-                assert await tree.tick_once() is RUNNING
-                await anyio.sleep(0.02)
-                started = time.monotonic()
-                with pytest.raises(aiobt.HaltTimeoutError) as info:
-                    await tree.halt_tree()
-                took = time.monotonic() - started
-                # Within the halt timeout (plus scheduling slack): no hang.
-                assert HALT_TIMEOUT <= took < HALT_TIMEOUT + 0.5
-                assert "'stubborn' [Stubborn]" in str(info.value)
-                assert f"halt timeout of {HALT_TIMEOUT:g} s" in str(info.value)
-                # The other node was halted and cleaned up; both _onHalted ran, the stubborn
-                # node's after its timeout expired.
-                assert log.lines == ["cleanup long"]
-                assert entries(tree) == {"long_halted": 1, "stubborn_halted": 1}
-                assert all_idle(tree)
-                assert stubborn.swallowed >= 1
-                assert not stubborn.ended.is_set()
-                if not on_asyncio():
-                    # trio: the task is in the tree's nursery, which cannot close before it.
-                    stubborn.release.set()
-        except aiobt.HaltTimeoutError as error:
-            abandoned = error
-        # asyncio: leaving the scope says which task it had to abandon; trio waited for it.
-        assert (abandoned is not None) == on_asyncio()
-        if abandoned is not None:
-            assert "abandoned by the tree: aiobt action 'stubborn'" in str(abandoned)
-        exited = time.monotonic()
-        if on_asyncio():
-            # asyncio: leaving the scope cancels the task once more, waits one more halt
-            # timeout, then abandons it: it keeps running on the loop, outside the tree.
-            assert exited - started < 3 * HALT_TIMEOUT + 0.5
-            assert not stubborn.ended.is_set()
-            assert len(snapshot.new()) == 2  # the stubborn task and the safety valve
-            stubborn.release.set()
-            await stubborn.ended.wait()
+        async with tree:
+            assert await tree.tick_once() is RUNNING
+            await anyio.sleep(0.02)
+            started = time.monotonic()
+            with pytest.raises(aiobt.HaltTimeoutError) as info:
+                await tree.halt_tree()
+            took = time.monotonic() - started
+            # Within the halt timeout (plus scheduling slack): no hang.
+            assert HALT_TIMEOUT <= took < HALT_TIMEOUT + 0.5
+            assert "'stubborn' [Stubborn]" in str(info.value)
+            assert "task \"aiobt action 'stubborn'\"" in str(info.value)
+            assert f"halt timeout of {HALT_TIMEOUT:g} s" in str(info.value)
+            # The other node was halted and cleaned up; both _onHalted ran, the stubborn
+            # node's after its timeout expired.
+            assert log.lines == ["cleanup long"]
+            assert entries(tree) == {"long_halted": 1, "stubborn_halted": 1}
+            assert all_idle(tree)
+            assert stubborn.swallowed >= 1
+            with anyio.fail_after(1):
+                await stubborn.ended.wait()  # closed at its next cancellation
         group.cancel_scope.cancel()
     await snapshot.assert_none_left()
-    assert log.lines == ["cleanup long", "stubborn gave up"]
+    assert log.lines == ["cleanup long"]  # it never got to "gave up": it was closed
 
 
 async def test_stubborn_action_exit_raises_halt_timeout_error() -> None:
-    """Leaving ``async with tree`` halts what still runs, and raises ``HaltTimeoutError`` for
-    the stubborn task. asyncio: after the halt timeout and one more for the reaping, the task
-    abandoned on the loop; trio: only once the task ended (the nursery waits for it)."""
+    """Leaving ``async with tree`` halts what still runs and raises ``HaltTimeoutError`` for
+    the stubborn task after one halt timeout, on both backends: its coroutine is closed, so
+    the scope exits without waiting for the task to give in."""
     log = Log()
     factory = make_factory(log)
     stubborn = Stubborn(factory, log)
     tree = factory.create_tree_from_text(_STUBBORN_TREE)
     snapshot = TaskSnapshot()
-    valve = 1.0
     async with anyio.create_task_group() as group:
-        group.start_soon(stubborn.release_after, valve)
+        group.start_soon(stubborn.release_after, 3.0)  # the safety valve; never reached
         with pytest.raises(aiobt.HaltTimeoutError, match=r"'stubborn' \[Stubborn\]"):
             async with tree:
                 assert await tree.tick_once() is RUNNING
                 await anyio.sleep(0.02)
                 started = time.monotonic()
         took = time.monotonic() - started
-        assert log.lines[0] == "cleanup long"
+        assert log.lines == ["cleanup long"]
         assert entries(tree) == {"long_halted": 1, "stubborn_halted": 1}
         assert all_idle(tree)
-        if on_asyncio():
-            assert took < 2 * HALT_TIMEOUT + 0.5
-            assert not stubborn.ended.is_set()
-        else:
-            assert took >= valve - 0.1
-            assert stubborn.ended.is_set()
-        stubborn.release.set()
-        await stubborn.ended.wait()
+        assert took < 2 * HALT_TIMEOUT + 0.5
+        assert stubborn.ended.is_set()
         group.cancel_scope.cancel()
     await snapshot.assert_none_left()
 
@@ -319,25 +300,42 @@ async def _exit_time_with_stubborn_task(valve: float) -> float:
     return took
 
 
-@pytest.mark.parametrize(
-    "anyio_backend",
-    [
-        pytest.param(("asyncio", {"debug": True}), id="asyncio"),
-        pytest.param(
-            ("trio", {}),
-            id="trio",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="trio: a task in the tree's nursery cannot be abandoned, so leaving "
-                "`async with tree` waits as long as an action refuses its cancellation",
-            ),
-        ),
-    ],
-)
-async def test_leaving_the_scope_does_not_hang_on_a_stubborn_task(anyio_backend: Any) -> None:
-    """Bounded by about twice the halt timeout, whatever the action does."""
-    took = await _exit_time_with_stubborn_task(valve=1.0)
+async def test_leaving_the_scope_does_not_hang_on_a_stubborn_task() -> None:
+    """Bounded by about the halt timeout, whatever the action does, on both backends."""
+    took = await _exit_time_with_stubborn_task(valve=3.0)
     assert took < 2 * HALT_TIMEOUT + 0.5
+
+
+async def test_a_shielded_cleanup_is_never_cut_and_the_scope_waits_for_it() -> None:
+    """A cleanup in a shielded scope that outlasts the halt timeout: the halt raises
+    ``HaltTimeoutError`` after the timeout, the cleanup goes on to its end (never interrupted
+    a second time), and leaving the scope waits for it: nothing outlives ``async with tree``.
+    The same on both backends."""
+    events: list[str] = []
+    factory = aiobt.BehaviorTreeFactory(halt_timeout=HALT_TIMEOUT)
+
+    async def careful(node: Any) -> bool:
+        try:
+            await anyio.sleep_forever()
+        finally:
+            with anyio.CancelScope(shield=True):
+                await anyio.sleep(2 * HALT_TIMEOUT)
+                events.append("cleanup finished")
+        return True
+
+    factory.register_simple_action("Careful", careful)
+    tree = factory.create_tree_from_text(wrap('<Careful name="careful"/>'))
+    snapshot = TaskSnapshot()
+    async with tree:
+        assert await tree.tick_once() is RUNNING
+        started = time.monotonic()
+        with pytest.raises(aiobt.HaltTimeoutError, match="'careful'"):
+            await tree.halt_tree()
+        assert HALT_TIMEOUT <= time.monotonic() - started < 2 * HALT_TIMEOUT
+        assert events == []
+    assert events == ["cleanup finished"]
+    assert time.monotonic() - started >= 2 * HALT_TIMEOUT
+    await snapshot.assert_none_left()
 
 
 async def test_cancelled_tick_with_a_stubborn_action_lets_the_cancellation_through() -> None:

@@ -196,8 +196,8 @@ async def test_a_halt_timeout_is_reported() -> None:
     assert caught.value.point is None
     assert caught.value.problems == [
         "the scenario raised HaltTimeoutError: node 'Stubborn::1' [Stubborn] was halted but "
-        "its task did not finish within the halt timeout of 1 s: does it catch the "
-        "cancellation and keep running?"
+        "its task \"aiobt action 'Stubborn::1'\" did not finish within the halt timeout of "
+        "1 s: does it catch the cancellation and keep running?"
     ]
 
 

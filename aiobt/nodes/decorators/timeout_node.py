@@ -36,10 +36,10 @@ class TimeoutNode(DecoratorNode):
     - child RUNNING -> RUNNING;
     - child SKIPPED -> the timer is cancelled, SKIPPED.
 
-    At the deadline, on the event loop and not inside a tick: if the child is RUNNING it is
-    halted (a coroutine child's task is cancelled; the tree awaits its cleanup, then runs
-    its ``_onHalted``) and the tree is woken; the next tick returns FAILURE without ticking
-    the child.
+    At the deadline, on the event loop and not inside a tick (as BT.CPP's timer thread): if
+    the child is RUNNING it is halted (a coroutine child's task is cancelled, its cleanup
+    awaited, then its ``_onHalted`` run; a tick in progress finishes first) and the tree is
+    woken; the next tick returns FAILURE without ticking the child.
 
     ``msec`` is read on every tick, used when the node starts: missing or unreadable ->
     error "Missing parameter [msec] in TimeoutNode" when ticked; a negative literal fails

@@ -257,12 +257,14 @@ async def test_timeout_a_thousand_armed_timeouts_use_no_cpu_while_waiting() -> N
     tree, _ = _make(f'<Parallel success_count="-1" failure_count="1">{body}</Parallel>')
     async with tree:
         assert await tree.tick_exactly_once() is RUNNING
-        assert len(tree._context.timers._heap) == 1000
+        assert tree._context.timers.entries == 1000
         cpu = time.process_time()
         await anyio.sleep(0.3)
         assert time.process_time() - cpu < 0.05
         await tree.halt_tree()
-        assert all(entry[2].cancelled for entry in tree._context.timers._heap)
+        # Cancelled entries are dropped once they outnumber the live ones.
+        assert len(tree._context.timers) == 0
+        assert tree._context.timers.entries <= 64
 
 
 async def test_timeout_over_a_pending_coroutine_is_quiet_and_its_deadline_wakes_it(

@@ -1,0 +1,110 @@
+"""The task body every coroutine action runs in, whatever the backend."""
+
+from __future__ import annotations
+
+__all__ = ("action_body",)
+
+from collections.abc import Coroutine, Generator
+from typing import Any
+
+import anyio
+
+from ._base import ActionRun
+
+
+class _Forward:
+    """Awaits the action's coroutine one step at a time, to see two things a plain ``await``
+    hides: the end of its first step (the tick that started it may be waiting for that),
+    and a cancellation thrown into a coroutine the tree has given up on, which then has its
+    coroutine closed instead of ignoring one more cancellation (docs/design.md, "Halt
+    timeout")."""
+
+    __slots__ = ("_coro", "_run")
+
+    def __init__(self, run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
+        self._run = run
+        self._coro = coro
+
+    def __await__(self) -> Generator[Any, Any, object]:
+        coro = self._coro
+        run = self._run
+        try:
+            yielded = coro.send(None)
+        except StopIteration as stop:
+            return stop.value
+        run.first_step_done()
+        send = coro.send
+        while True:
+            try:
+                sent = yield yielded
+            except GeneratorExit:  # noqa: PERF203 - one step per iteration is the point
+                coro.close()
+                raise
+            except BaseException as exc:
+                if run.given_up and _is_halt(run, exc):
+                    _abandon(run, coro)
+                    return None
+                try:
+                    yielded = coro.throw(exc)
+                except StopIteration as stop:
+                    return stop.value
+            else:
+                if run.given_up and _is_halt(run, getattr(sent, "error", None)):
+                    _abandon(run, coro)
+                    return None
+                try:
+                    yielded = send(sent)
+                except StopIteration as stop:
+                    return stop.value
+
+
+def _is_halt(run: ActionRun, exc: object) -> bool:
+    """Whether ``exc`` is the cancellation of the run's own scope (the tree's halt), not one
+    of the action's own scopes (a timeout inside a shielded cleanup). asyncio throws it in,
+    with anyio's message ending in the reason given to ``cancel()``; trio sends a waiting
+    task an ``Error`` outcome holding ``Cancelled``, whose ``reason`` is that reason."""
+    if not isinstance(exc, anyio.get_cancelled_exc_class()):
+        return False
+    marker = run.cancel_reason
+    if getattr(exc, "reason", None) == marker:
+        return True
+    args = exc.args
+    return bool(args) and isinstance(args[0], str) and args[0].endswith(marker)
+
+
+def _abandon(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
+    """Close a coroutine that outlived its halt timeout: its ``finally`` blocks run (an
+    ``await`` in them fails), then the task ends."""
+    run.abandoned = True
+    try:
+        coro.close()
+    except Exception as exc:  # "coroutine ignored GeneratorExit", or its finally raised
+        if run.error is None:
+            run.error = exc
+
+
+async def action_body(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
+    """Run the action in its own cancel scope and keep how it ended on ``run``."""
+    try:
+        if run.halted:  # halted before its task even started: it never runs
+            coro.close()
+            return
+        with anyio.CancelScope() as scope:
+            run.scope = scope
+            run.value = await _Forward(run, coro)
+        if scope.cancelled_caught or run.halted:
+            run.value = None
+    except Exception as exc:
+        run.error = exc
+    except BaseException as exc:
+        if isinstance(exc, anyio.get_cancelled_exc_class()):
+            # Cancelled from outside (the caller's scope, the scope exit): no result.
+            run.interrupted = True
+            raise
+        # KeyboardInterrupt, SystemExit: kept for the tree, which halts everything, then
+        # raises it as it is; raising it here would end the event loop or leave an
+        # exception group.
+        run.fatal = exc
+    finally:
+        run.scope = None
+        run.finish()
