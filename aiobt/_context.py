@@ -317,18 +317,32 @@ class TreeContext:
         """A node's ``halt()`` raised: keep halting the others, report it at the end."""
         self._halt.errors.append(wrap_error(node, exc))
 
-    def _finish(self, halt: _Halt) -> None:
+    def flush_halts(self) -> None:
+        """Inside a halt, before it ticks a node (TryCatch's catch child): wait for what it
+        cancelled so far and run the ``_onHalted`` scripts behind it. Errors wait for the
+        end of the halt."""
+        halt = self._halt
+        if (halt.runs or halt.queue) and self._wait_for(halt):
+            self._drain(halt)
+
+    def _wait_for(self, halt: _Halt) -> bool:
+        """Wait for the halt's cancelled tasks; False if it can't wait here."""
         waiting = [run for run in halt.runs if not run.done]
-        waited = False
-        if waiting:
-            if not self.runner.in_worker():
-                self._unsettled.append(halt)  # the tree finishes it (``settle``)
-                return
-            waited = True
-            try:
-                self.runner.wait(wait_runs(waiting, self.halt_timeout))
-            except BaseException as exc:  # a native cancellation held back by the wait
-                self.held_cancel = exc
+        if not waiting:
+            return True
+        if not self.runner.in_worker():
+            return False
+        try:
+            self.runner.wait(wait_runs(waiting, self.halt_timeout))
+        except asyncio.CancelledError as exc:  # a native cancellation held back by the wait
+            self.held_cancel = exc
+        return True
+
+    def _finish(self, halt: _Halt) -> None:
+        waited = any(not run.done for run in halt.runs)
+        if not self._wait_for(halt):
+            self._unsettled.append(halt)  # the tree finishes it (``settle``)
+            return
         self._complete(halt)
         if waited and self.ticking:
             # No node is ticked after a cancellation that came while the halt waited.
@@ -338,9 +352,12 @@ class TreeContext:
                 raise held
             self.runner.wait(anyio.lowlevel.checkpoint_if_cancelled())
 
-    def _complete(self, halt: _Halt) -> None:
+    def _drain(self, halt: _Halt) -> None:
+        """The halt's tasks ended (or timed out): record how, run what waited for them."""
         errors = halt.errors
-        for run in halt.runs:
+        runs, halt.runs = halt.runs, []
+        queue, halt.queue = halt.queue, []
+        for run in runs:
             if run.fatal is not None and halt.fatal is None:
                 halt.fatal = run.fatal
             if run.error is not None:
@@ -348,11 +365,15 @@ class TreeContext:
             elif not run.done:
                 errors.append(run.timeout_error(self.halt_timeout))
                 run.given_up = True
-        for callback in halt.queue:
+        for callback in queue:
             try:
                 callback()
             except Exception as exc:  # noqa: PERF203 - every callback must run
                 errors.append(exc)
+
+    def _complete(self, halt: _Halt) -> None:
+        self._drain(halt)
+        errors = halt.errors
         if halt.fatal is not None:
             raise halt.fatal
         if errors:
@@ -370,7 +391,7 @@ class TreeContext:
             halt = self._unsettled.pop(0)
             try:
                 await wait_runs([run for run in halt.runs if not run.done], self.halt_timeout)
-            except BaseException as exc:
+            except asyncio.CancelledError as exc:  # native: held back by the wait
                 self.held_cancel = exc
             try:
                 self._complete(halt)

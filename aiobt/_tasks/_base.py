@@ -4,6 +4,7 @@ from __future__ import annotations
 
 __all__ = ("ActionRun", "ActionTasks", "NamedNode")
 
+import asyncio
 import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Coroutine
@@ -158,7 +159,7 @@ async def wait_runs(runs: list[ActionRun], limit: float, *, started: bool = Fals
         try:
             with anyio.CancelScope(shield=True, deadline=deadline):
                 await event.wait()
-        except BaseException as exc:
+        except asyncio.CancelledError as exc:
             # Only a native cancellation (task.cancel(), asyncio.timeout) gets through a
             # shield; keep waiting and raise it at the end.
             if held is None:

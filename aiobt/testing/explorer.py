@@ -636,11 +636,19 @@ async def _run_scenario(
     target: InterruptionPoint | None,
     seed: int,
     forbid_late_starts: bool,
+    native: bool,
 ) -> tuple[PointResult, list[InterruptionPoint]]:
     backend = _backend()
     undo_scheduler = _deterministic_scheduler(seed)
     try:
-        return await _run_instrumented(tree_factory, scenario, target, forbid_late_starts, backend)
+        return await _run_instrumented(
+            tree_factory,
+            scenario,
+            target,
+            forbid_late_starts,
+            backend,
+            native and backend == "asyncio",
+        )
     finally:
         undo_scheduler()
 
@@ -651,6 +659,7 @@ async def _run_instrumented(
     target: InterruptionPoint | None,
     forbid_late_starts: bool,
     backend: str,
+    native: bool,
 ) -> tuple[PointResult, list[InterruptionPoint]]:
     tree = tree_factory()
     probe = _Probe(tree, target)
@@ -660,6 +669,8 @@ async def _run_instrumented(
     fire = anyio.Event()
     finished = False
     requested = False
+    #: With ``native``: the asyncio task running the scenario, cancelled by ``task.cancel()``.
+    task: asyncio.Task[object] | None = None
 
     def cancel_now() -> None:
         nonlocal requested
@@ -667,8 +678,15 @@ async def _run_instrumented(
             probe.log(f"** the cancellation ({target}) came after the scenario had returned")
             return
         requested = probe.cancel_requested = True
-        probe.log(f"** cancelled from outside ({target})")
-        scope.cancel()
+        if task is not None:
+            probe.log(f"** cancelled natively from outside ({target})")
+            task.cancel()
+        else:
+            probe.log(f"** cancelled from outside ({target})")
+            scope.cancel()
+
+    async def call() -> object:
+        return await scenario(tree)
 
     def on_target(immediate: bool) -> None:
         if immediate:
@@ -689,8 +707,16 @@ async def _run_instrumented(
             group.start_soon(canceller)
             with scope:
                 try:
-                    value = await scenario(tree)
+                    if native:
+                        task = asyncio.get_running_loop().create_task(call())
+                        value = await task
+                    else:
+                        value = await scenario(tree)
                     outcome = "returned"
+                except asyncio.CancelledError:
+                    if task is None or not task.cancelled():
+                        raise
+                    outcome = "cancelled"
                 except Exception as exc:
                     error = exc
                     outcome = "raised"
@@ -705,7 +731,8 @@ async def _run_instrumented(
     finally:
         probe.close()
 
-    pending = scope.cancelled_caught
+    # A native cancellation that a scenario returned from is lost: nothing holds it.
+    pending = scope.cancelled_caught and task is None
     if outcome == "returned":
         probe.log(f"the scenario returned {value!r}")
         if requested and pending:
@@ -747,6 +774,7 @@ async def explore_cancellation(
     check: bool = True,
     seed: int = 0,
     forbid_late_starts: bool = False,
+    native: bool = False,
 ) -> CancellationReport:
     """Run ``scenario`` once, then once per interruption point, cancelled there; check each.
 
@@ -761,7 +789,9 @@ async def explore_cancellation(
         seed: the seed of trio's scheduling order in every run (asyncio's is fixed anyway).
         forbid_late_starts: also require that nothing starts (no node IDLE->RUNNING, no
             action coroutine) once the cancellation was requested: a stricter invariant than
-            the four above, which aiobt does not meet yet (docs/testing.md).
+            the four above.
+        native: on asyncio, cancel the scenario's task with ``task.cancel()`` (what
+            ``asyncio.timeout()`` and frameworks do) instead of an anyio cancel scope.
 
     Returns:
         The report: the points and the outcome of each run.
@@ -770,7 +800,9 @@ async def explore_cancellation(
         CancellationViolation: with ``check``, the first run that broke an invariant: its
             point, the problems and the trace that led there.
     """
-    reference, points = await _run_scenario(tree_factory, scenario, None, seed, forbid_late_starts)
+    reference, points = await _run_scenario(
+        tree_factory, scenario, None, seed, forbid_late_starts, native
+    )
     total = len(points)
     if check and reference.problems:
         raise CancellationViolation(reference, 0, total)
@@ -778,7 +810,9 @@ async def explore_cancellation(
         points = points[:max_points]
     results: list[PointResult] = []
     for index, point in enumerate(points, 1):
-        result, _ = await _run_scenario(tree_factory, scenario, point, seed, forbid_late_starts)
+        result, _ = await _run_scenario(
+            tree_factory, scenario, point, seed, forbid_late_starts, native
+        )
         results.append(result)
         if check and result.problems:
             raise CancellationViolation(result, index, total)

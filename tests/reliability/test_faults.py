@@ -29,6 +29,7 @@ import pytest
 
 import aiobt
 from aiobt import NodeStatus
+from aiobt.testing import wrap_main
 
 from ._support import TaskSnapshot, on_asyncio, wrap
 
@@ -336,6 +337,31 @@ async def test_a_shielded_cleanup_is_never_cut_and_the_scope_waits_for_it() -> N
     assert events == ["cleanup finished"]
     assert time.monotonic() - started >= 2 * HALT_TIMEOUT
     await snapshot.assert_none_left()
+
+
+async def test_the_halt_timeout_bounds_the_whole_halt_not_each_task() -> None:
+    """Ten actions ignoring their cancellation, halt timeout 0.2 s: ``halt_tree()`` raises
+    after 0.2 s, not 2 s, and names the first."""
+    factory = aiobt.BehaviorTreeFactory(halt_timeout=0.2)
+
+    async def stubborn(node: Any) -> bool:
+        while True:
+            try:
+                await anyio.sleep(0.01)
+            except anyio.get_cancelled_exc_class():  # noqa: PERF203 - the fault under test
+                pass
+
+    factory.register_simple_action("Stubborn", stubborn)
+    body = "".join(f'<Stubborn name="s{i}"/>' for i in range(10))
+    tree = factory.create_tree_from_text(wrap_main(f"<Parallel>{body}</Parallel>"))
+    async with tree:
+        assert await tree.tick_exactly_once() is RUNNING
+        started = time.monotonic()
+        with pytest.raises(aiobt.HaltTimeoutError, match="'s0'"):
+            await tree.halt_tree()
+        # Real time (a task spinning on its cancellations never lets virtual time pass):
+        # one halt timeout plus scheduling slack, far from the 2 s of one timeout per task.
+        assert time.monotonic() - started < 0.2 + 0.5
 
 
 async def test_cancelled_tick_with_a_stubborn_action_lets_the_cancellation_through() -> None:

@@ -162,3 +162,20 @@ async def test_example_tree_survives_cancellation_at_every_point(name: str) -> N
     assert report.points
     assert "not reached" not in report.outcomes()
     assert report.cancelled > 0
+
+
+@pytest.mark.parametrize("name", list(CASES))
+async def test_example_tree_survives_native_cancellation_at_every_point(
+    name: str, anyio_backend: Any
+) -> None:
+    """asyncio's own ``task.cancel()`` at every point, with the strict invariants: nothing
+    starts once the cancellation was requested, and no node is ticked while a halted
+    action's cleanup runs (the explorer checks the latter on every run)."""
+    if anyio_backend[0] != "asyncio":
+        pytest.skip("native cancellation is asyncio's")
+    case = CASES[name]
+    report = await explore_cancellation(
+        case.make_tree, case.scenario, native=True, forbid_late_starts=True
+    )
+    assert report.points
+    assert report.cancelled > 0

@@ -137,6 +137,10 @@ class TryCatchNode(ControlNode):
             last = len(children) - 1
             for index in range(last):
                 self.halt_child(index)
+            # The catch child sees the try block's halt done: cleanups, then _onHalted.
+            context = self._context
+            if context is not None:
+                context.flush_halts()
             if children[last].execute_tick() is RUNNING:
                 self.halt_child(last)
         self._index = 0
