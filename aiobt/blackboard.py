@@ -12,41 +12,23 @@ from __future__ import annotations
 
 __all__ = ("EMPTY", "Blackboard", "Entry", "copy_into", "is_strongly_typed", "type_name")
 
+# EMPTY and copy_into live in aiobt._empty and aiobt.convert; they are part of this
+# module's API too.
+
 import weakref
 from collections.abc import Callable, Iterator
-from enum import IntEnum
-from typing import Any, Final, final
+from typing import Any
 
-from aiobt.convert import INT64_MAX, INT64_MIN, MAX_EXACT_INT, converter_for
+from aiobt._empty import EMPTY
+from aiobt.convert import (
+    INT64_MAX,
+    INT64_MIN,
+    check_int64,
+    converter_for,
+    copy_into,
+    is_casting_safe,
+)
 from aiobt.errors import BlackboardError
-
-
-@final
-class _Empty:
-    """The type of :data:`EMPTY`."""
-
-    __slots__ = ()
-    _instance: _Empty | None = None
-
-    def __new__(cls) -> _Empty:
-        if cls._instance is None:
-            cls._instance = super().__new__(cls)
-        return cls._instance
-
-    def __repr__(self) -> str:
-        return "EMPTY"
-
-    def __reduce__(self) -> str:
-        return "EMPTY"
-
-    def __bool__(self) -> bool:
-        return False
-
-
-#: The value of an entry that exists but was never written.
-EMPTY: Final[Any] = _Empty()
-
-_DOUBLE_2_63: Final = 9223372036854775808.0
 
 
 class Entry:
@@ -94,79 +76,13 @@ def type_name(declared: object) -> str:
     return str(declared)
 
 
-def _adapt_int(number: int, like: object) -> object:
-    """``number`` in the Python type of ``like`` (int, bool or an IntEnum); raises ValueError."""
-    target = type(like)
-    if target is int:
-        return int(number)
-    if target is bool:
-        if number == 0 or number == 1:
-            return bool(number)
-        raise ValueError("Implicit casting to bool is not allowed")
-    if issubclass(target, IntEnum):
-        return target(number)
-    return int(number)
-
-
-def _float_to_int(value: float) -> int:
-    if not (-_DOUBLE_2_63 <= value < _DOUBLE_2_63) or not value.is_integer():
-        raise ValueError("Invalid floating point to integer conversion")
-    return int(value)
-
-
-def _int_to_float(value: int) -> float:
-    if -MAX_EXACT_INT <= value <= MAX_EXACT_INT:
-        return float(value)
-    raise ValueError(
-        f"Loss of precision when converting a large integer number to floating point:{int(value)}"
-    )
-
-
-def copy_into(value: object, current: object) -> object:
-    """The value to store when ``value`` is written over ``current`` (BT.CPP ``Any::copyInto``).
-
-    An empty destination takes ``value`` as it is; the same kind overwrites (keeping the
-    Python type of an int-like destination); numbers convert to the destination's kind with
-    checks (2.0 into an int gives 2, 2.5 fails; a large int into a float fails).
-
-    Raises:
-        ValueError: the kinds differ, or a numeric conversion is not exact.
-    """
-    if current is EMPTY:
-        return value
-    if isinstance(current, (int, float)) and isinstance(value, (int, float)):
-        if isinstance(current, float):
-            if type(value) is float:
-                return value
-            return float(value) if isinstance(value, float) else _int_to_float(value)
-        number = value if isinstance(value, int) else _float_to_int(value)
-        if not INT64_MIN <= number <= INT64_MAX:
-            raise ValueError("Value outside the int64 range")
-        return number if type(number) is type(current) else _adapt_int(number, current)
-    if isinstance(current, str) and isinstance(value, str):
-        return value
-    if type(current) is type(value):
-        return value
-    raise ValueError("Any::copyInto fails")
-
-
-def _safe_cast(value: object, declared: object) -> bool:
-    """BT.CPP ``isCastingSafe``: the number ``value`` fits the numeric type ``declared``."""
-    if declared is int:
-        if isinstance(value, int):
-            return INT64_MIN <= value <= INT64_MAX
-        if isinstance(value, float):
-            return -_DOUBLE_2_63 <= value < _DOUBLE_2_63 and value.is_integer()
-        return False
-    if declared is float:
-        if isinstance(value, float):
-            return True
-        if isinstance(value, int):
-            try:
-                return int(float(value)) == value
-            except OverflowError:
-                return False
-    return False
+def _check_int64(key: str, value: object) -> None:
+    """Refuse an ``int`` outside int64 (bool and IntEnum members are ints too)."""
+    if isinstance(value, int) and not INT64_MIN <= value <= INT64_MAX:
+        try:
+            check_int64(value)
+        except ValueError as exc:
+            raise BlackboardError(f"Blackboard::set({key}): {exc}", key) from None
 
 
 class Blackboard:
@@ -318,6 +234,7 @@ class Blackboard:
             raise BlackboardError(f"A local entry can not use the root prefix: [{key}]", key)
         entry = self._storage.get(key)
         if entry is None:
+            _check_int64(key, value)
             declared = None if isinstance(value, str) else type(value)
             entry = Entry(value, declared, converter_for(declared))
             entry.sequence_id = 1
@@ -350,10 +267,13 @@ class Blackboard:
         A missing entry is created, typed by the value (generic for a ``str``). A generic
         entry takes the value's type. A typed entry accepts its own type, a string its
         converter can parse, or a number that fits exactly; numbers are stored in the
-        entry's kind (2.0 into an int entry stores 2).
+        entry's kind (2.0 into an int entry stores 2). An ``int`` stands for int64 here as
+        everywhere in aiobt: one outside the int64 range is refused, on the first write as on
+        any other.
 
         Raises:
-            BlackboardError: the value breaks the entry's type lock.
+            BlackboardError: the value breaks the entry's type lock, or is an ``int`` outside
+                the int64 range.
         """
         entry = self._storage.get(key)
         if entry is not None:
@@ -373,6 +293,7 @@ class Blackboard:
         else:
             entry = self._find(key)
         if entry is None:
+            _check_int64(key, value)
             declared = None if isinstance(value, str) else type(value)
             entry = self.create_entry(key, declared)
             entry.value = value
@@ -385,6 +306,7 @@ class Blackboard:
     def _write(self, key: str, entry: Entry, value: object) -> None:
         declared = entry.type
         if not is_strongly_typed(declared):
+            _check_int64(key, value)
             entry.type = type(value)
             entry.converter = converter_for(entry.type)
             entry.value = value
@@ -397,7 +319,7 @@ class Blackboard:
                     value = entry.converter(value)
                 except ValueError as exc:
                     raise BlackboardError(f"Blackboard::set({key}): {exc}", key) from None
-            elif not _safe_cast(value, declared):
+            elif not is_casting_safe(value, declared):
                 raise BlackboardError(
                     f"Blackboard::set({key}): once declared, the type of a port shall not "
                     f"change. Previously declared type [{type_name(declared)}], current type "

@@ -1,23 +1,39 @@
-"""Strings to typed values and numbers to strings (BT.CPP src/basic_types.cpp convertFromString).
+"""BT.CPP's value rules, in one place: strings to typed values (src/basic_types.cpp
+convertFromString), numbers between kinds (safe_any.hpp, convert_impl.hpp) and numbers to
+strings.
 
 Python types stand for the C++ types of BT.CPP: ``int`` is int64, ``float`` is double, ``str``
 is std::string, ``bool`` is bool, an ``IntEnum`` subclass is a C++ enum, ``list[int]`` etc. are
-``std::vector<...>``. Every converter raises a plain ``ValueError`` whose message follows
-BT.CPP's ("Can't convert string [S] to integer"); callers wrap it in their own error.
+``std::vector<...>``. Every function raises a plain ``ValueError`` whose message follows
+BT.CPP's ("Can't convert string [S] to integer"); callers (the blackboard, ports, scripts) wrap
+it in their own error. The blackboard, the port reads of every node, the scripting runtime and
+the compiled scripts' inline fast paths all use these rules and constants, so they agree.
 """
 
 from __future__ import annotations
 
 __all__ = (
+    "DOUBLE_2_63",
     "INT64_MAX",
     "INT64_MIN",
     "MAX_EXACT_INT",
+    "cast_value",
+    "check_int64",
     "convert_from_string",
     "converter_for",
+    "copy_into",
+    "int_text",
+    "is_casting_safe",
+    "number_to_bool",
     "number_to_string",
+    "parse_double_exact",
     "parse_double_prefix",
+    "parse_int_exact",
     "parse_int_prefix",
+    "parse_number_literal",
     "register_converter",
+    "to_double",
+    "to_int64",
 )
 
 import json
@@ -25,9 +41,10 @@ import math
 import re
 import typing
 from collections.abc import Callable, Mapping
-from enum import IntEnum
-from typing import Final
+from enum import Enum, IntEnum
+from typing import Any, Final
 
+from aiobt._empty import EMPTY
 from aiobt.status import NodeStatus
 
 INT64_MIN: Final = -(2**63)
@@ -35,10 +52,15 @@ INT64_MAX: Final = 2**63 - 1
 #: The largest integer a double holds exactly everywhere below it (2**53 - 1); BT.CPP refuses
 #: to convert a larger integer to double ("Loss of precision ...").
 MAX_EXACT_INT: Final = 2**53 - 1
+#: 2**63 as a double: a double ``d`` converts to int64 when ``-DOUBLE_2_63 <= d < DOUBLE_2_63``.
+DOUBLE_2_63: Final = 9223372036854775808.0
+#: int64 has at most 19 decimal digits: a longer digit string (after its leading zeros) is out
+#: of range. Checking the length first also keeps Python's ``int()`` away from digit strings
+#: beyond its 4,300-digit limit.
+_INT64_DIGITS: Final = 19
 
 # std::from_chars(int64): an optional '-', then decimal digits; the longest prefix counts.
-_INT_PREFIX: Final = re.compile(r"-?[0-9]+")
-_INT_FULL: Final = re.compile(r"-?[0-9]+\Z")
+_INT_PREFIX: Final = re.compile(r"-?([0-9]+)")
 # std::from_chars(double, chars_format::general) in the C locale: decimal mantissa with an
 # optional well-formed exponent, or inf / infinity / nan / nan(chars), case-insensitive.
 _DOUBLE_PREFIX: Final = re.compile(
@@ -46,12 +68,33 @@ _DOUBLE_PREFIX: Final = re.compile(
     r"|(?i:infinity|inf|nan(?:\([0-9A-Za-z_]*\))?))"
 )
 _NONZERO_DIGIT: Final = re.compile(r"[1-9]")
+#: Integers shown in full in messages; longer ones are described by their size.
+_SHOWN_DIGITS: Final = 40
 
 _TRUE_TEXTS: Final = frozenset({"1", "true", "True", "TRUE"})
 _FALSE_TEXTS: Final = frozenset({"0", "false", "False", "FALSE"})
 _NODE_STATUS_NAMES: Final = {s.name: s for s in NodeStatus}
 
 _custom_converters: dict[object, Callable[[str], object]] = {}
+
+
+def int_text(value: int) -> str:
+    """``value`` in decimal for a message, or its size when it is too long to show (Python
+    refuses to print integers of more than 4,300 digits)."""
+    if value.bit_length() <= _SHOWN_DIGITS * 3:
+        return str(int(value))
+    return f"<an integer of {value.bit_length()} bits>"
+
+
+# -- text -> numbers ------------------------------------------------------------------------
+
+
+def _int64_of_digits(sign: str, digits: str) -> int | None:
+    significant = digits.lstrip("0")
+    if len(significant) > _INT64_DIGITS:
+        return None
+    value = int(sign + (significant or "0"))
+    return value if INT64_MIN <= value <= INT64_MAX else None
 
 
 def parse_int_prefix(text: str) -> int | None:
@@ -62,9 +105,27 @@ def parse_int_prefix(text: str) -> int | None:
     m = _INT_PREFIX.match(text)
     if m is None:
         return None
-    value = int(m.group())
-    if value < INT64_MIN or value > INT64_MAX:
+    return _int64_of_digits("-" if text[0] == "-" else "", m.group(1))
+
+
+def parse_int_exact(text: str) -> int | None:
+    """The int64 value of ``text`` when the whole text is a decimal integer (``"-7"``,
+    ``"007"``), else None (``" 7"``, ``"+7"``, ``"7x"``, beyond int64)."""
+    m = _INT_PREFIX.match(text)
+    if m is None or m.end() != len(text):
         return None
+    return _int64_of_digits("-" if text[0] == "-" else "", m.group(1))
+
+
+def _double_of(s: str) -> float | None:
+    body = s.lstrip("-").lower()
+    if body.startswith("nan"):
+        return -math.nan if s.startswith("-") else math.nan
+    value = float("-inf" if s.startswith("-") else "inf") if body.startswith("inf") else float(s)
+    if math.isinf(value) and not body.startswith("inf"):
+        return None  # overflow: from_chars reports result_out_of_range
+    if value == 0.0 and _NONZERO_DIGIT.search(s.split("e")[0].split("E")[0]):
+        return None  # underflow to zero
     return value
 
 
@@ -75,17 +136,218 @@ def parse_double_prefix(text: str) -> float | None:
     prefix or the value is out of the double range (overflow, or underflow to zero).
     """
     m = _DOUBLE_PREFIX.match(text)
-    if m is None:
+    return None if m is None else _double_of(m.group())
+
+
+def parse_double_exact(text: str) -> float | None:
+    """The double value of ``text`` when the whole text is a number (``"1e3"``, ``".5"``,
+    ``"inf"``, ``"nan"``), else None (``"1,5"``, ``" 1"``, out of the double range)."""
+    m = _DOUBLE_PREFIX.match(text)
+    if m is None or m.end() != len(text):
         return None
-    s = m.group()
-    body = s.lstrip("-").lower()
-    if body.startswith("nan"):
-        return -math.nan if s.startswith("-") else math.nan
-    value = float("-inf" if s.startswith("-") else "inf") if body.startswith("inf") else float(s)
-    if math.isinf(value) and not body.startswith("inf"):
-        return None  # overflow: from_chars reports result_out_of_range
-    if value == 0.0 and _NONZERO_DIGIT.search(s.split("e")[0].split("E")[0]):
-        return None  # underflow to zero
+    return _double_of(text)
+
+
+def parse_number_literal(text: str) -> int | float | None:
+    """The number a SubTree literal port stands for (BT.CPP 4.10 xml_parsing.cpp): a whole
+    decimal integer without ``.``, ``e`` or ``E`` that fits int64 is an ``int``; else a whole
+    double (``"4.5"``, ``"1e3"``, ``"inf"``, an integer beyond int64) is a ``float``; other
+    text (``"1;2"``, ``"true"``, ``" 1"``) is no number: None.
+
+    Raises:
+        ValueError: the whole text is a number but beyond the range of a double
+            (``"1e400"``, a 5,000-digit integer). BT.CPP keeps such text as a string.
+    """
+    if "." not in text and "e" not in text and "E" not in text:
+        number = parse_int_exact(text)
+        if number is not None:
+            return number
+    m = _DOUBLE_PREFIX.match(text)
+    if m is None or m.end() != len(text):
+        return None
+    value = _double_of(text)
+    if value is None:
+        shown = text if len(text) <= _SHOWN_DIGITS else f"{text[:20]}...{text[-10:]}"
+        raise ValueError(
+            f"the number [{shown}] ({len(text)} characters) is beyond the range of a double"
+        )
+    return value
+
+
+# -- numbers -> numbers (BT.CPP Any::convert, convertNumber) ---------------------------------
+
+
+def check_int64(value: int) -> int:
+    """``value`` as a plain int when it fits in int64.
+
+    Raises:
+        ValueError: "Value outside the int64 range: N".
+    """
+    if INT64_MIN <= value <= INT64_MAX:
+        return int(value)
+    raise ValueError(f"Value outside the int64 range: {int_text(value)}")
+
+
+def to_int64(value: int | float) -> int:
+    """A number as an int64: an integral double in range, or an int in range (bool and
+    IntEnum give their integer value).
+
+    Raises:
+        ValueError: "Invalid floating point to integer conversion" (a fraction, NaN, inf or a
+            double beyond int64), or "Value outside the int64 range".
+    """
+    if isinstance(value, float):
+        if -DOUBLE_2_63 <= value < DOUBLE_2_63 and value.is_integer():
+            return int(value)
+        raise ValueError("Invalid floating point to integer conversion")
+    return check_int64(value)
+
+
+def to_double(value: int | float) -> float:
+    """A number as a double; an integer beyond +-(2**53 - 1) does not convert exactly.
+
+    Raises:
+        ValueError: "Loss of precision when converting a large integer number to floating
+            point:N".
+    """
+    if isinstance(value, float):
+        return float(value)
+    if -MAX_EXACT_INT <= value <= MAX_EXACT_INT:
+        return float(value)
+    raise ValueError(
+        "Loss of precision when converting a large integer number to floating point:"
+        + int_text(value)
+    )
+
+
+def number_to_bool(value: int | float) -> bool:
+    """BT.CPP ``cast<bool>`` of a number: a double that is not negative (non-zero is true,
+    NaN too); of the integers only 0 and 1. (bool counts as unsigned, so a negative number is
+    refused first.)
+
+    Raises:
+        ValueError: a negative number, or an integer other than 0 and 1.
+    """
+    if value < 0:
+        raise ValueError("Value is negative and can't be converted to unsigned")
+    if isinstance(value, float):
+        return value != 0.0
+    if value == 0 or value == 1:
+        return bool(value)
+    raise ValueError(f"Implicit casting to bool is not allowed (value {int_text(value)})")
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, (int, float))
+
+
+def is_casting_safe(value: object, declared: object) -> bool:
+    """BT.CPP ``isCastingSafe``: the number ``value`` fits the numeric type ``declared``
+    exactly (2.0 fits ``int``, 2.5 does not; 2**60 fits ``float`` only if the double holds it
+    exactly)."""
+    if declared is int:
+        if isinstance(value, int):
+            return INT64_MIN <= value <= INT64_MAX
+        if isinstance(value, float):
+            return -DOUBLE_2_63 <= value < DOUBLE_2_63 and value.is_integer()
+        return False
+    if declared is float:
+        if isinstance(value, float):
+            return True
+        if isinstance(value, int):
+            try:
+                return int(float(value)) == value
+            except OverflowError:
+                return False
+    return False
+
+
+def _int_like(number: int, like: object) -> object:
+    """``number`` in the Python type of ``like`` (int, bool or an IntEnum)."""
+    if isinstance(like, bool):
+        if number == 0 or number == 1:
+            return bool(number)
+        raise ValueError("Implicit casting to bool is not allowed")
+    if isinstance(like, IntEnum):
+        return type(like)(number)
+    return int(number)
+
+
+def copy_into(value: object, current: object) -> object:
+    """The value to store when ``value`` is written over ``current`` (BT.CPP ``Any::copyInto``).
+
+    An empty destination (:data:`aiobt.blackboard.EMPTY`) takes ``value`` as it is; the
+    same kind overwrites (keeping the Python type of an int-like destination); numbers
+    convert to the destination's kind with checks (2.0 into an int gives 2, 2.5 fails; an
+    integer beyond 2**53 into a float fails).
+
+    Raises:
+        ValueError: the kinds differ, or a numeric conversion is not exact.
+    """
+    if current is EMPTY:
+        return value
+    if _is_number(current) and _is_number(value):
+        if isinstance(current, float):
+            return to_double(value)  # type: ignore[arg-type]
+        number = to_int64(value)  # type: ignore[arg-type]
+        return number if type(number) is type(current) else _int_like(number, current)
+    if isinstance(current, str) and isinstance(value, str):
+        return value
+    if type(current) is type(value):
+        return value
+    raise ValueError("Any::copyInto fails")
+
+
+def _type_name(target: object) -> str:
+    if isinstance(target, type) and typing.get_origin(target) is None:
+        return target.__name__
+    return str(target)
+
+
+def _value_type(value: object) -> str:
+    if isinstance(value, bool):
+        return "bool"
+    if isinstance(value, int) and not isinstance(value, Enum):
+        return "int"
+    return type(value).__name__
+
+
+def cast_value(value: object, target: Any) -> object:
+    """``value`` (a blackboard value that is not a string) as the port type ``target``
+    (BT.CPP ``Any::tryCast<T>``), with the checks of the functions above.
+
+    Numbers convert between ``int``, ``float``, ``bool`` and ``IntEnum`` types exactly or not
+    at all; numbers become strings with :func:`number_to_string`. A value of another type is
+    refused for those targets and passed through as it is for other targets (user classes,
+    lists): a port of a user type receives what was stored.
+
+    Raises:
+        ValueError: the conversion is not exact, or there is none.
+    """
+    origin = typing.get_origin(target) or target
+    if not isinstance(origin, type):
+        return value
+    if isinstance(value, origin) and not (origin is int and isinstance(value, bool)):
+        if origin is int:
+            return check_int64(value)  # type: ignore[arg-type]
+        return value
+    if _is_number(value):
+        number: Any = value
+        if origin is float:
+            return to_double(number)
+        if origin is int:
+            return to_int64(number)
+        if origin is bool:
+            return number_to_bool(number)
+        if issubclass(origin, IntEnum):
+            return origin(to_int64(number))
+        if origin is str:
+            return number_to_string(number)
+    if origin in (int, float, bool, str) or issubclass(origin, IntEnum):
+        raise ValueError(
+            f"[Any::convert]: no known safe conversion between [{_value_type(value)}] and "
+            f"[{_type_name(target)}]"
+        )
     return value
 
 
@@ -129,8 +391,8 @@ def _to_enum(text: str, target: type[IntEnum], enums: Mapping[str, int] | None) 
     number: int | None = None
     if enums is not None and text in enums:
         number = int(enums[text])
-    elif _INT_FULL.match(text):
-        number = int(text)
+    else:
+        number = parse_int_exact(text)
     if number is not None:
         try:
             return target(number)
@@ -139,25 +401,35 @@ def _to_enum(text: str, target: type[IntEnum], enums: Mapping[str, int] | None) 
     raise ValueError(f"Can't convert string [{text}] to {target.__name__}")
 
 
-def _element_ok(item: object, element: object) -> bool:
+def _json_item(item: object, element: object) -> object:
+    """One item of a ``json:[...]`` list as ``element``, or ``_BAD_ITEM``."""
     if element is bool:
-        return isinstance(item, bool)
-    if element is int:
-        return isinstance(item, int) and not isinstance(item, bool)
-    if element is float:
-        return isinstance(item, (int, float)) and not isinstance(item, bool)
-    return isinstance(item, str)
+        return item if isinstance(item, bool) else _BAD_ITEM
+    if element is str:
+        return item if isinstance(item, str) else _BAD_ITEM
+    if isinstance(item, bool) or not isinstance(item, (int, float)):
+        return _BAD_ITEM
+    if element is int and not isinstance(item, int):
+        return _BAD_ITEM  # 2.0 is no int here
+    try:
+        return to_double(item) if element is float else to_int64(item)
+    except ValueError:
+        return _BAD_ITEM
+
+
+_BAD_ITEM: Final = object()
 
 
 def _to_list(text: str, element: object) -> list[object]:
     if text.startswith("json:"):
         try:
             data = json.loads(text[5:])
-        except json.JSONDecodeError as exc:
+        except ValueError as exc:  # JSONDecodeError, or an integer beyond Python's limit
             raise ValueError(f"Can't convert string [{text}] to a list: {exc}") from None
-        if not isinstance(data, list) or not all(_element_ok(x, element) for x in data):
+        items = [_json_item(x, element) for x in data] if isinstance(data, list) else None
+        if items is None or any(x is _BAD_ITEM for x in items):
             raise ValueError(f"Can't convert string [{text}] to list[{_type_name(element)}]")
-        return [float(x) for x in data] if element is float else data
+        return items
     convert = _SIMPLE[element]
     if not text:
         return []
@@ -174,12 +446,6 @@ _SIMPLE: Final[dict[object, Callable[[str], object]]] = {
     str: _to_str,
     NodeStatus: _to_node_status,
 }
-
-
-def _type_name(target: object) -> str:
-    if isinstance(target, type) and typing.get_origin(target) is None:
-        return target.__name__
-    return str(target)
 
 
 def _list_element(target: object) -> object | None:

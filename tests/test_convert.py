@@ -11,7 +11,9 @@ from aiobt.convert import (
     convert_from_string,
     converter_for,
     number_to_string,
+    parse_double_exact,
     parse_double_prefix,
+    parse_int_exact,
     parse_int_prefix,
     register_converter,
 )
@@ -214,10 +216,62 @@ class TestOtherTypes:
 class TestPrefixParsers:
     @pytest.mark.parametrize(
         ("text", "expected"),
-        [("12x", 12), ("x", None), ("-", None), ("99999999999999999999", None)],
+        [
+            ("12x", 12),
+            ("x", None),
+            ("-", None),
+            ("99999999999999999999", None),
+            ("0" * 30 + "5x", 5),  # leading zeros do not count towards the 19 digits
+            ("-0", 0),
+            ("1" * 5000, None),  # beyond Python's int() limit: out of range, no ValueError
+        ],
+        ids=["12x", "x", "-", "20-digits", "zeros", "-0", "5000-digits"],
     )
     def test_parse_int_prefix(self, text: str, expected: int | None) -> None:
         assert parse_int_prefix(text) == expected
+
+    @pytest.mark.parametrize(
+        ("text", "expected"),
+        [("-7", -7), ("007", 7), ("7x", None), (" 7", None), ("+7", None), ("", None)],
+    )
+    def test_parse_int_exact(self, text: str, expected: int | None) -> None:
+        assert parse_int_exact(text) == expected
+
+    @pytest.mark.parametrize(
+        ("text", "expected"),
+        [("1e3", 1000.0), (".5", 0.5), ("inf", math.inf), ("1,5", None), ("1e400", None)],
+    )
+    def test_parse_double_exact(self, text: str, expected: float | None) -> None:
+        assert parse_double_exact(text) == expected
+
+    @pytest.mark.parametrize(
+        "target", [int, float, Color, list[int], list[float]], ids=lambda t: str(t)
+    )
+    def test_5000_digit_text_fails_like_any_bad_text(self, target: object) -> None:
+        """Issue 12: Python's own "Exceeds the limit (4300 digits)" must not leak out."""
+        with pytest.raises(ValueError, match=r"^Can't convert string \[1111"):
+            convert_from_string("1" * 5000, target)
+        with pytest.raises(ValueError, match=r"^Can't convert string \[json:\[1111"):
+            convert_from_string("json:[" + "1" * 5000 + "]", list[int])
+
+    @pytest.mark.parametrize(
+        ("text", "target", "expected"),
+        [
+            ("json:[1, 2]", list[int], [1, 2]),
+            ("json:[1, 2.5]", list[float], [1.0, 2.5]),
+            ("json:[2.0]", list[int], None),
+            ("json:[9223372036854775808]", list[int], None),
+            ("json:[9007199254740993]", list[float], None),  # not exact as a double
+        ],
+    )
+    def test_json_list_items_follow_the_number_rules(
+        self, text: str, target: object, expected: list[object] | None
+    ) -> None:
+        if expected is None:
+            with pytest.raises(ValueError, match=r"^Can't convert string \[json:"):
+                convert_from_string(text, target)
+        else:
+            assert convert_from_string(text, target) == expected
 
     @pytest.mark.parametrize(
         ("text", "expected"), [("1abc", 1.0), (" 1", None), ("true", None), ("1e999", None)]

@@ -109,6 +109,14 @@ class TestPorts:
         assert message.startswith('line 2, <Goal>: The port with name "goal" and value "abc"')
         assert "can not be converted to int" in message
 
+    def test_5000_digit_literal_fails_the_load_with_its_location(self) -> None:
+        huge = "1" * 5000
+        with pytest.raises(aiobt.PortError) as info:
+            factory_with(Goal=Goal).create_tree_from_text(wrap(f'\n<Goal goal="{huge}"/>'))
+        message = str(info.value)
+        assert message.startswith(f'line 2, <Goal>: The port with name "goal" and value "{huge}"')
+        assert message.endswith(f"(Can't convert string [{huge}] to integer)")
+
     def test_undeclared_port_names_the_known_ones(self) -> None:
         with pytest.raises(aiobt.PortError, match=r"port with name \[gaol\].*its ports: goal"):
             factory_with(Goal=Goal).create_tree_from_text(wrap('<Goal gaol="1"/>'))
@@ -214,6 +222,62 @@ class TestTrees:
         assert tree.root_blackboard().get("a") == 2
         assert "y" not in tree.root_blackboard()
         assert tree.subtrees[1].blackboard.get("y") == 42
+
+
+class TestSubtreeLiterals:
+    """BT.CPP 4.10 types a SubTree literal port: int64, else double, else string."""
+
+    @pytest.mark.parametrize(
+        ("text", "expected"),
+        [
+            ("41", 41),
+            ("-7", -7),
+            ("007", 7),
+            ("99999999999", 99999999999),
+            ("9223372036854775807", 2**63 - 1),
+            ("99999999999999999999", 1e20),  # beyond int64: a double, as in BT.CPP 4.10
+            ("4.5", 4.5),
+            ("1e3", 1000.0),
+            ("inf", float("inf")),
+            ("1;2", "1;2"),
+            ("true", "true"),
+            (" 1", " 1"),
+            ("1e", "1e"),
+        ],
+    )
+    def test_literal_types(self, text: str, expected: object) -> None:
+        tree = aiobt.BehaviorTreeFactory().create_tree_from_text(
+            wrap(
+                f'<SubTree ID="S" x="{text}"/>',
+                '<BehaviorTree ID="S"><AlwaysSuccess/></BehaviorTree>',
+            )
+        )
+        value = tree.subtrees[1].blackboard.get("x")
+        assert value == expected
+        assert type(value) is type(expected)
+
+    @pytest.mark.parametrize(
+        ("text", "shown"),
+        [
+            ("1e400", "[1e400] (5 characters)"),
+            ("-1e400", "[-1e400] (6 characters)"),
+            ("1" * 5000, f"[{'1' * 20}...{'1' * 10}] (5000 characters)"),
+            ("1" * 5000 + ".5", f"[{'1' * 20}...{'1' * 8}.5] (5002 characters)"),
+        ],
+        ids=["1e400", "-1e400", "5000-digits", "5000-digits-real"],
+    )
+    def test_number_beyond_a_double_is_a_located_load_error(self, text: str, shown: str) -> None:
+        """Issue 12: a 5,000-digit literal raised Python's bare ValueError. BT.CPP keeps such
+        text as a string; aiobt refuses it at load (docs/differences.md)."""
+        xml = wrap(
+            '<SubTree ID="S"\n x="' + text + '"/>',
+            '<BehaviorTree ID="S"><AlwaysSuccess/></BehaviorTree>',
+        )
+        with pytest.raises(aiobt.XMLError) as info:
+            aiobt.BehaviorTreeFactory().create_tree_from_text(xml)
+        assert str(info.value) == (
+            f'line 1: <SubTree ID="S"> port [x]: the number {shown} is beyond the range of a double'
+        )
 
 
 class TestSimpleActions:

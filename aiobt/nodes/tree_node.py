@@ -13,7 +13,7 @@ from collections.abc import Callable, Iterator, Mapping
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..blackboard import EMPTY
-from ..convert import convert_from_string, number_to_string
+from ..convert import cast_value, convert_from_string
 from ..errors import BlackboardError, LogicError, NodeExecutionError, PortError
 from ..ports import PortInfo, PortsList, blackboard_key
 from ..script import to_bool
@@ -77,6 +77,7 @@ class NodeConfig:
         "blackboard",
         "enums",
         "input_ports",
+        "manifest_ports",
         "other_attributes",
         "output_ports",
         "path",
@@ -93,6 +94,7 @@ class NodeConfig:
         path: str = "",
         uid: int = 0,
         other_attributes: Mapping[str, str] | None = None,
+        manifest_ports: PortsList | None = None,
     ) -> None:
         self.blackboard = blackboard
         #: port name -> the text given in the XML, or the default's text.
@@ -102,6 +104,11 @@ class NodeConfig:
         self.path = path
         self.uid = uid
         self.other_attributes: dict[str, str] = dict(other_attributes or {})
+        #: The ports the node type was registered with (BT.CPP ``config.manifest``): they
+        #: win over the class's ``provided_ports()``, so a function registered with
+        #: ``register_simple_action(..., ports=[...])`` or a class registered with other
+        #: ports reads its ports with their types and defaults. None: the class's ports.
+        self.manifest_ports: PortsList | None = manifest_ports
 
 
 _NO_OBSERVERS: list[StatusCallback] = []
@@ -148,7 +155,10 @@ class TreeNode:
         #: the node again would change nothing until ``_wake()`` is called. Parents with many
         #: children (Parallel) skip quiet children, so a tick costs what changed.
         self._quiet = False
-        self._port_info: dict[str, PortInfo] = {p.name: p for p in self.provided_ports()}
+        declared = config.manifest_ports
+        if declared is None:
+            declared = self.provided_ports()
+        self._port_info: dict[str, PortInfo] = {p.name: p for p in declared}
         #: port name -> a converted literal or a blackboard key, resolved once.
         self._inputs: dict[str, _Literal | str] = {}
         self._outputs: dict[str, str | None] = {}
@@ -379,7 +389,10 @@ class TreeNode:
                     f"manifest nor the XML contain the key: [{port}]",
                     port,
                 )
-            return info.default
+            # A text default is in config.input_ports (the builder put it there); a value
+            # default is cast to the port's type, as BT.CPP does (default=1 on a float port
+            # reads 1.0).
+            return self._cast(port, info.type, info.default)
         if isinstance(source, _Literal):
             value = source.value
             if value is _UNCONVERTED:
@@ -395,11 +408,20 @@ class TreeNode:
         value = entry.value
         info = self._port_info.get(port)
         target = info.type if info is not None else None
+        if isinstance(value, str) and target is not str and target is not None:
+            return self._convert(port, value)
+        return self._cast(port, target, value)
+
+    def _cast(self, port: str, target: Any, value: object) -> object:
+        """A value that is not text as the port's type (numbers checked, see convert.py)."""
         if target is None or target is object:
             return value
-        if isinstance(value, str) and target is not str:
-            return self._convert(port, value)
-        return _cast(value, target, self.full_path, port)
+        try:
+            return cast_value(value, target)
+        except ValueError as exc:
+            raise BlackboardError(
+                f"get_input() of node '{self.full_path}' port [{port}]: {exc}", port
+            ) from None
 
     def _convert(self, port: str, text: str) -> object:
         info = self._port_info.get(port)
@@ -440,30 +462,3 @@ class _Unconverted:
 
 
 _UNCONVERTED: Any = _Unconverted()
-
-
-def _cast(value: object, target: Any, path: str, port: str) -> object:
-    """Numeric casts of blackboard values to a port's type, with BT.CPP's checks."""
-    if isinstance(value, target):
-        if target is int and isinstance(value, bool):
-            return int(value)
-        return value
-    try:
-        if target is float and isinstance(value, int):
-            return float(value)
-        if target is int and isinstance(value, float):
-            if value.is_integer():
-                return int(value)
-            raise ValueError("Invalid floating point to integer conversion")
-        if target is bool and isinstance(value, (int, float)):
-            if isinstance(value, int) and value not in (0, 1):
-                raise ValueError("Implicit casting to bool is not allowed")
-            return bool(value)
-        if isinstance(target, type) and issubclass(target, int) and isinstance(value, int):
-            return target(value)
-        if target is str and isinstance(value, (int, float)):
-            return number_to_string(value)
-    except ValueError as exc:
-        raise BlackboardError(f"get_input() of node '{path}' port [{port}]: {exc}", port) from None
-    # Types the port does not know how to cast (user objects) are passed through.
-    return value

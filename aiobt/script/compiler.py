@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from typing import Any, Final
 
 from aiobt.blackboard import EMPTY
-from aiobt.convert import MAX_EXACT_INT
+from aiobt.convert import DOUBLE_2_63, MAX_EXACT_INT
 from aiobt.errors import ScriptError, ScriptSyntaxError
 from aiobt.script import runtime
 from aiobt.script.nodes import (
@@ -58,7 +58,7 @@ _FUNCTION_NAME: Final = "_aiobt_script"
 _M: Final = MAX_EXACT_INT
 #: Ints within +-_SMALL take the inline fast paths: the compact ints CPython compares fastest.
 _SMALL: Final = 2**30 - 1
-_D63: Final = 9223372036854775808.0
+_D63: Final = DOUBLE_2_63
 
 # Static kinds of compiled values.
 _FLOAT: Final = 0  # a Python float

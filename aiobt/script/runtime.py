@@ -42,14 +42,20 @@ from collections.abc import Mapping
 from enum import IntEnum
 from typing import Final
 
-from aiobt.blackboard import EMPTY, Blackboard, Entry, copy_into, is_strongly_typed, type_name
-from aiobt.convert import INT64_MAX, INT64_MIN, MAX_EXACT_INT, number_to_string, parse_double_prefix
+from aiobt.blackboard import EMPTY, Blackboard, Entry, is_strongly_typed, type_name
+from aiobt.convert import (
+    DOUBLE_2_63,
+    copy_into,
+    number_to_bool,
+    number_to_string,
+    parse_double_prefix,
+    to_double,
+    to_int64,
+)
 from aiobt.errors import BlackboardError, ScriptError
 
 #: The tolerance of ``==`` and ``!=`` between numbers: float (not double) epsilon, as BT.CPP.
 EPSILON: Final = 1.1920928955078125e-07
-
-_DOUBLE_2_63: Final = 9223372036854775808.0
 
 
 def _vtype(value: object) -> str:
@@ -75,36 +81,10 @@ def _is_number(value: object) -> bool:
 
 def _to_double(value: int | float) -> float:
     """A number as a double, refusing integers a double cannot hold exactly."""
-    if isinstance(value, float):
-        return float(value)
-    if -MAX_EXACT_INT <= value <= MAX_EXACT_INT:
-        return float(value)
-    raise ScriptError(
-        f"Loss of precision when converting a large integer number to floating point:{int(value)}"
-    )
-
-
-def _to_int64(value: int | float) -> int:
-    """A number as an int64 with BT.CPP's checked conversion; raises ValueError."""
-    if isinstance(value, float):
-        if -_DOUBLE_2_63 <= value < _DOUBLE_2_63 and value.is_integer():
-            return int(value)
-        raise ValueError("Invalid floating point to integer conversion")
-    if INT64_MIN <= value <= INT64_MAX:
-        return int(value)
-    raise ValueError("Value outside the int64 range")
-
-
-def _number_to_bool(value: int | float) -> bool:
-    """BT.CPP ``cast<bool>`` of a number: a double that is not negative (NaN is true); only
-    the integers 0 and 1. (bool counts as unsigned, so negative numbers are refused first.)"""
-    if value < 0:
-        raise ValueError("Value is negative and can't be converted to unsigned")
-    if isinstance(value, float):
-        return value != 0.0
-    if value == 0 or value == 1:
-        return bool(value)
-    raise ValueError(f"Implicit casting to bool is not allowed (value {int(value)})")
+    try:
+        return to_double(value)
+    except ValueError as exc:
+        raise ScriptError(str(exc)) from None
 
 
 def _string_to_double(text: str, enums: Mapping[str, int] | None) -> float:
@@ -158,8 +138,8 @@ def binary(op: str, left: object, right: object) -> object:
         if op == "/":
             return _divide(lv, rv)
         try:
-            li = _to_int64(left)
-            ri = _to_int64(right)
+            li = to_int64(left)
+            ri = to_int64(right)
         except ValueError:
             raise ScriptError(
                 f"Binary operators are not allowed if one of the operands is not an integer "
@@ -203,8 +183,8 @@ def logic(op: str, left: object, right: object) -> bool:
         _to_double(left)
         _to_double(right)
         try:
-            lb = _number_to_bool(left)
-            rb = _number_to_bool(right)
+            lb = number_to_bool(left)
+            rb = number_to_bool(right)
         except ValueError:
             raise ScriptError(
                 f"Logic operators are not allowed if one of the operands is not castable to "
@@ -220,7 +200,7 @@ def unary(op: str, operand: object) -> float:
         value = _to_double(operand)
         if op == "-":
             return -value
-        if not (-_DOUBLE_2_63 <= value < _DOUBLE_2_63):
+        if not (-DOUBLE_2_63 <= value < DOUBLE_2_63):
             raise ScriptError("Number out of range for bitwise operation")
         return float(~int(value))
     raise _unary_error(op, operand)
@@ -328,7 +308,7 @@ def to_bool(value: object) -> bool:
         return False
     if isinstance(value, (int, float)):
         try:
-            return _number_to_bool(value)
+            return number_to_bool(value)
         except ValueError as exc:
             raise ScriptError(str(exc)) from None
     if value is EMPTY:

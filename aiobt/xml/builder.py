@@ -12,7 +12,6 @@ __all__ = ("CONDITION_ATTRIBUTES", "MAX_TREE_DEPTH", "build_tree", "check_docume
 
 import difflib
 import itertools
-import re
 import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -20,7 +19,7 @@ from typing import TYPE_CHECKING, Any, Final
 
 from .._context import TreeContext
 from ..blackboard import Blackboard
-from ..convert import convert_from_string, converter_for
+from ..convert import convert_from_string, converter_for, parse_number_literal
 from ..errors import LogicError, PortError, ScriptSyntaxError, UnknownNodeError, XMLError
 from ..nodes.control_node import ControlNode
 from ..nodes.decorator_node import DecoratorNode
@@ -53,8 +52,6 @@ MAX_TREE_DEPTH: Final = 5000
 #: headroom left for the caller's own frames and the nodes' code.
 _FRAMES_PER_LEVEL: Final = 4
 _FRAME_MARGIN: Final = 500
-_INTEGER: Final = re.compile(r"-?[0-9]+")
-_REAL: Final = re.compile(r"-?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
 _TRUE_WORDS: Final = {
     "true": True,
     "True": True,
@@ -261,6 +258,7 @@ class _Builder:
             path=path,
             uid=uid,
             other_attributes=others,
+            manifest_ports=manifest.ports,
         )
         node = self._construct(element, registration, name, config)
         for port, literal in literals.items():
@@ -392,13 +390,13 @@ class _Builder:
                 autoremap = flag
             elif is_valid_port_name(attribute):
                 given.add(attribute)
-                self._remap(child_bb, attribute, value)
+                self._remap(element, child_bb, attribute, value)
         for port in self._subtree_ports(subtree_id).values():
             if port.name in given:
                 continue
             if port.default is not None:
                 if not autoremap:
-                    self._remap(child_bb, port.name, port.default)
+                    self._remap(element, child_bb, port.name, port.default)
             elif not autoremap:
                 raise element.error(
                     f'In the <TreeNodesModel> the <Subtree ID="{subtree_id}"> is defining a '
@@ -423,22 +421,17 @@ class _Builder:
         return ports
 
     @staticmethod
-    def _remap(child_bb: Blackboard, port: str, value: str) -> None:
+    def _remap(element: NodeElement, child_bb: Blackboard, port: str, value: str) -> None:
         key = blackboard_key(port, value)
         if key is not None:
             child_bb.add_subtree_remapping(port, key)
-        else:
-            child_bb.create_local_entry(port, _subtree_literal(value))
-
-
-def _subtree_literal(text: str) -> object:
-    """BT.CPP 4.10 types SubTree literals: a whole integer -> int, a whole real -> float,
-    anything else stays the string."""
-    if _INTEGER.fullmatch(text):
-        return int(text)
-    if _REAL.fullmatch(text):
-        return float(text)
-    return text
+            return
+        # BT.CPP 4.10 types SubTree literals: "41" -> int, "4.5" -> float, "1;2" -> string.
+        try:
+            number = parse_number_literal(value)
+        except ValueError as exc:
+            raise element.error(f"{element.describe()} port [{port}]: {exc}") from None
+        child_bb.create_local_entry(port, value if number is None else number)
 
 
 def _ensure_recursion_limit(depth: int) -> None:

@@ -14,11 +14,10 @@ __all__ = (
     "check_string_equality",
 )
 
-import math
-import re
 from collections.abc import Mapping
 from typing import ClassVar, Final
 
+from ...convert import parse_double_exact, parse_int_exact
 from ...errors import BlackboardError, LogicError
 from ...ports import input_port
 from ...status import NodeStatus
@@ -30,47 +29,29 @@ SKIPPED = NodeStatus.SKIPPED
 
 VARIABLE: Final = "variable"
 
-# The whole-string forms std::from_chars accepts (GCC >= 11, the platform of the spec): an
-# optional '-' (never '+'), no surrounding spaces; a 32-bit int; a double in the "general"
-# format, or inf / infinity / nan / nan(chars) in any case.
-_INT: Final = re.compile(r"-?[0-9]+")
-_REAL: Final = re.compile(r"-?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
-_SPECIAL: Final = re.compile(r"(-?)(?:(inf(?:inity)?)|nan(?:\([0-9A-Za-z_]*\))?)", re.IGNORECASE)
-_EXPONENT: Final = re.compile(r"[eE]")
-_NONZERO_DIGIT: Final = re.compile(r"[1-9]")
 _INT_MIN: Final = -(2**31)
 _INT_MAX: Final = 2**31 - 1
 #: Two reals are equal when they differ by at most the epsilon of a C float (2**-23).
 _EPSILON: Final = 2.0**-23
 
 
+# The whole-string forms std::from_chars accepts (GCC >= 11, the platform of the spec): an
+# optional '-' (never '+'), no surrounding spaces; a 32-bit int; a double in the "general"
+# format, or inf / infinity / nan / nan(chars) in any case. Text out of range (a 5,000-digit
+# number) is no number at all: it matches only an identical string.
 def _to_int(text: str, enums: Mapping[str, int]) -> int | None:
     value = enums.get(text)
     if value is not None:
         return value
-    if _INT.fullmatch(text) is None:
-        return None
-    number = int(text)
-    return number if _INT_MIN <= number <= _INT_MAX else None
+    number = parse_int_exact(text)
+    return number if number is not None and _INT_MIN <= number <= _INT_MAX else None
 
 
 def _to_real(text: str, enums: Mapping[str, int]) -> float | None:
     value = enums.get(text)
     if value is not None:
         return float(value)
-    if _REAL.fullmatch(text) is not None:
-        number = float(text)
-        if math.isinf(number):
-            return None  # out of range
-        if number == 0.0 and _NONZERO_DIGIT.search(_EXPONENT.split(text)[0]) is not None:
-            return None  # underflow to zero, also out of range
-        return number
-    special = _SPECIAL.fullmatch(text)
-    if special is None:
-        return None
-    if special.group(2) is None:
-        return math.nan
-    return -math.inf if special.group(1) else math.inf
+    return parse_double_exact(text)
 
 
 def check_string_equality(first: str, second: str, enums: Mapping[str, int]) -> bool:

@@ -325,6 +325,31 @@ def test_check_string_equality(first: str, second: str, equal: bool) -> None:
     assert check_string_equality(second, first, {}) is equal
 
 
+_HUGE = "1" * 5000  # beyond Python's 4,300-digit int() limit
+
+
+@pytest.mark.parametrize(
+    ("first", "second", "equal"),
+    [(_HUGE, _HUGE, True), (_HUGE, "0" + _HUGE, False), (_HUGE, "1", False), ("1", _HUGE, False)],
+    ids=["identical", "leading-zero", "vs-1", "1-vs"],
+)
+def test_check_string_equality_huge_numbers_are_no_numbers(
+    first: str, second: str, equal: bool
+) -> None:
+    """Issue 12: a 5,000-digit variable or case raised Python's bare ValueError. Out of
+    range, it is no number: only an identical string matches."""
+    assert check_string_equality(first, second, {}) is equal
+
+
+async def test_huge_number_variable_selects_the_default() -> None:
+    await check_rows(
+        f'<Switch2 variable="{_HUGE}" case_1="1" case_2="0{_HUGE}">'
+        '<Sync name="c1"/><Sync name="c2"/><Sync name="d"/></Switch2>',
+        {},
+        [("tick", "SUCCESS", "d:tick", "*")],
+    )
+
+
 def test_check_string_equality_infinities_never_equal_as_numbers() -> None:
     assert check_string_equality("inf", "infinity", {}) is False
     assert check_string_equality("-inf", "-INF", {}) is False
