@@ -4,10 +4,11 @@ from __future__ import annotations
 
 __all__ = ("SetBlackboardNode",)
 
+import typing
 from typing import ClassVar, Final
 
-from ...blackboard import EMPTY, is_strongly_typed, type_name
-from ...convert import converter_for
+from ...blackboard import EMPTY, Entry, is_strongly_typed, type_name
+from ...convert import convert_from_string, converter_for
 from ...errors import BlackboardError
 from ...ports import PortsList, bidirectional_port, blackboard_key, input_port
 from ...status import NodeStatus
@@ -21,6 +22,18 @@ VALUE: Final = "value"
 OUTPUT_KEY: Final = "output_key"
 
 
+def _effective_type(entry: Entry) -> object:
+    """The type a write into ``entry`` must have: the declared one; for an untyped entry the
+    type of the value it holds; None (anything goes) for an untyped entry that is empty or
+    holds a string (strings stay untyped, as ``Blackboard.set`` keeps them)."""
+    if is_strongly_typed(entry.type):
+        return entry.type
+    current = entry.value
+    if current is EMPTY or isinstance(current, str):
+        return None
+    return type(current)
+
+
 class SetBlackboardNode(SyncActionNode):
     """Writes a value into the blackboard entry named by ``output_key``.
 
@@ -28,27 +41,34 @@ class SetBlackboardNode(SyncActionNode):
     ``"{goal}"``; ``output_key="{k}"`` uses the name stored in ``k``; ``@name`` is the root
     blackboard's entry).
 
-    - ``value="text"`` -> the string ``"text"`` is written. A destination that does not exist
-      yet is created as a **string-typed** entry, so a later ``goal := 6`` fails with a type
-      error, as in BT.CPP 4.10 -> SUCCESS;
-    - ``value="{src}"`` -> the value of entry ``src`` is copied; a destination that does not
-      exist yet is created with the type of ``src`` -> SUCCESS. ``src`` missing -> error
-      "Can't find the port referred by [value]" (the loader creates ``src`` when the tree is
-      built, so from XML this happens only after an ``UnsetBlackboard``);
-    - the value is empty (``src`` declared but never written) -> FAILURE, nothing written
-      (a missing destination is still created, empty);
-    - the destination is typed (e.g. ``int``, by a port ``num_cycles="{n}"``) and the value is
-      a string -> converted with the type's converter (``"3"`` -> ``3``); failure -> error
-      "Can't convert string [abc] to type [int]: ...";
-    - the destination is untyped (e.g. made by a script) -> it takes the value and stays
-      untyped;
-    - any other type clash is the blackboard's type lock (``BlackboardError``): a number
-      that fits the destination's type exactly is accepted and converted (``3`` into a
-      ``float`` entry stores ``3.0``).
+    The value:
 
-    Errors raised while ticking leave as a ``NodeExecutionError`` naming this node. Missing
-    ports are tick-time errors, as in BT.CPP: "missing port [output_key]", "missing port
-    [value]".
+    - ``value="text"`` -> the string ``"text"``. A destination that does not exist yet is
+      created as a **string-typed** entry, so a later ``goal := 6`` fails with a type error,
+      as in BT.CPP 4.10;
+    - ``value="{src}"`` -> the value of entry ``src``; a destination that does not exist yet
+      is created with the type of ``src``. ``src`` missing -> error "Can't find the port
+      referred by [value]" (the loader creates ``src`` when the tree is built, so from XML
+      this happens only after an ``UnsetBlackboard``);
+    - empty (``src`` declared but never written) -> FAILURE, nothing written (a missing
+      destination is still created, empty).
+
+    The destination's type decides what is written. That type is the entry's declared type
+    (``int`` for an entry made by a port ``num_cycles="{n}"``); for an untyped entry (made
+    by a script, ``n := 1``) the type of the value it holds, unless that is a string:
+
+    - a string value into a destination of another type is converted with that type's
+      converter (``"42"`` -> ``42``); failure -> error "Can't convert string [abc] to type
+      [int]: ...";
+    - a value of another type is an error, as in BT.CPP: "Blackboard::set(x): once declared,
+      the type of a port shall not change. Previously declared type [float], current type
+      [int]";
+    - an untyped destination that is empty or holds a string takes the value as it is and
+      stays untyped.
+
+    -> SUCCESS. Errors raised while ticking leave as a ``NodeExecutionError`` naming this
+    node. Missing ports are tick-time errors, as in BT.CPP: "missing port [output_key]",
+    "missing port [value]".
 
     Example::
 
@@ -61,12 +81,11 @@ class SetBlackboardNode(SyncActionNode):
 
     Halt: resets the status only; the node holds no state.
 
-    Differs from BT.CPP: a string written into an existing *untyped* entry (e.g. one made by
-    a script) is stored as the string; BT.CPP runs the entry's missing string converter and
-    stores an empty value. ``value="{src}"`` whose number fits a typed destination of
-    another numeric type is converted (BT.CPP raises "once declared, the type of a port
-    shall not change"). ``value="{=}"`` copies the entry ``value`` (BT.CPP looks up the key
-    ``"="`` and fails).
+    Differs from BT.CPP: into an *untyped* entry BT.CPP runs the entry's missing string
+    converter and stores an empty value; aiobt converts a string to the type of the value
+    the entry holds (``n := 1`` then ``value="42"`` gives 42), or stores the string when the
+    entry is empty or holds a string. ``value="{=}"`` copies the entry ``value`` (BT.CPP
+    looks up the key ``"="`` and fails).
     """
 
     ports: ClassVar[PortsList] = (
@@ -108,20 +127,37 @@ class SetBlackboardNode(SyncActionNode):
                 destination = bb.create_entry(output_key, str, converter_for(str))
         if value is EMPTY:
             return FAILURE
-        target = destination.type
-        if not is_strongly_typed(target):
-            # BT.CPP writes a BT::Any here: an untyped entry takes the value and stays
-            # untyped, whatever the value's type (Blackboard.set would lock it to that type).
+        typed = is_strongly_typed(destination.type)
+        target = _effective_type(destination)
+        if target is not None:
+            value = self._as_type(output_key, destination, target, value)
+        if typed:
+            bb.set(output_key, value)
+        else:
+            # BT.CPP writes a BT::Any here: an untyped entry stays untyped (Blackboard.set
+            # would lock it to the value's type).
             destination.value = value
             destination.sequence_id += 1
-            return SUCCESS
-        if isinstance(value, str) and target is not str and destination.converter is not None:
+        return SUCCESS
+
+    def _as_type(self, key: str, destination: Entry, target: object, value: object) -> object:
+        """``value`` as the destination's type ``target``: a string is converted, a value of
+        another type refused."""
+        if isinstance(value, str) and target is not str:
+            converter = destination.converter if is_strongly_typed(destination.type) else None
             try:
-                value = destination.converter(value)
+                if converter is not None:
+                    return converter(value)
+                return convert_from_string(value, target, self.config.enums)
             except (ValueError, TypeError) as exc:
                 raise BlackboardError(
-                    f"Can't convert string [{value}] to type [{type_name(target)}]: {exc}",
-                    output_key,
+                    f"Can't convert string [{value}] to type [{type_name(target)}]: {exc}", key
                 ) from None
-        bb.set(output_key, value)
-        return SUCCESS
+        if type(value) is not (typing.get_origin(target) or target):
+            raise BlackboardError(
+                f"Blackboard::set({key}): once declared, the type of a port shall not change. "
+                f"Previously declared type [{type_name(target)}], current type "
+                f"[{type_name(type(value))}]",
+                key,
+            )
+        return value

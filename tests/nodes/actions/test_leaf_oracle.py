@@ -243,13 +243,84 @@ CASES = [
         oracle=([S], {"x": ("empty", None)}),
         reason="BT.CPP runs the missing string converter of an untyped entry: empty value",
     ),
+    # Copying onto a typed entry: a string is converted, another type is an error.
     Case(
         "set-copy-int-into-double",
         '<SetBlackboard value="{y}" output_key="x"/>',
         initial={"x": 1.0, "y": 3},
-        aiobt=([S], {"x": ("double", 3.0), "y": ("int", 3)}),
-        oracle=([E], {"x": ("double", 1.0), "y": ("int", 3)}),
-        reason="aiobt converts a number that fits; BT.CPP's set<Any> refuses another type",
+    ),
+    Case(
+        "set-copy-double-into-int",
+        '<SetBlackboard value="{y}" output_key="x"/>',
+        initial={"x": 1, "y": 2.0},
+    ),
+    Case(
+        "set-copy-text-into-double",
+        '<SetBlackboard value="{y}" output_key="x"/>',
+        initial={"x": 1.5, "y": "3"},
+    ),
+    Case(
+        "set-copy-bad-text-into-double",
+        '<SetBlackboard value="{y}" output_key="x"/>',
+        initial={"x": 1.5, "y": "abc"},
+    ),
+    Case(
+        "set-literal-into-double", '<SetBlackboard value="42" output_key="x"/>', initial={"x": 1.5}
+    ),
+    Case(
+        "set-literal-prefix-into-int",
+        '<SetBlackboard value="4.5" output_key="x"/>',
+        initial={"x": 1},
+    ),
+    Case(
+        "set-copy-int-into-string-typed",
+        '<Sequence><SetBlackboard value="a" output_key="k"/>'
+        '<SetBlackboard value="{n}" output_key="k"/></Sequence>',
+        initial={"n": 3},
+    ),
+    Case(
+        "set-copy-text-into-string-typed",
+        '<Sequence><SetBlackboard value="a" output_key="k"/>'
+        '<SetBlackboard value="{n}" output_key="k"/></Sequence>',
+        initial={"n": "zz"},
+    ),
+    # Into an entry a script made (untyped in BT.CPP too): aiobt goes by the value it holds.
+    Case(
+        "set-literal-into-script-int",
+        '<Sequence><Script code="v := 1"/><SetBlackboard value="42" output_key="v"/></Sequence>',
+        aiobt=([S], {"v": ("int", 42)}),
+        oracle=([S], {"v": ("empty", None)}),
+        reason="BT.CPP runs the missing string converter of an untyped entry: empty value",
+    ),
+    Case(
+        "set-literal-into-script-double",
+        '<Sequence><Script code="v := 1.5"/><SetBlackboard value="2.5" output_key="v"/></Sequence>',
+        aiobt=([S], {"v": ("double", 2.5)}),
+        oracle=([S], {"v": ("empty", None)}),
+        reason="BT.CPP runs the missing string converter of an untyped entry: empty value",
+    ),
+    Case(
+        "set-bad-literal-into-script-double",
+        '<Sequence><Script code="v := 1.5"/><SetBlackboard value="abc" output_key="v"/></Sequence>',
+        aiobt=([E], {"v": ("double", 1.5)}),
+        oracle=([S], {"v": ("empty", None)}),
+        reason="aiobt: Can't convert string [abc] to type [float]; BT.CPP empties the entry",
+    ),
+    Case(
+        "set-copy-text-into-script-double",
+        "<Sequence><Script code=\"x := 1.5; s := 'abc'\"/>"
+        '<SetBlackboard value="{s}" output_key="x"/></Sequence>',
+        aiobt=([E], {"x": ("double", 1.5), "s": ("string", "abc")}),
+        oracle=([S], {"x": ("empty", None), "s": ("string", "abc")}),
+        reason="aiobt: Can't convert string [abc] to type [float]; BT.CPP empties the entry",
+    ),
+    Case(
+        "set-copy-double-into-script-int",
+        '<Sequence><Script code="x := 1; y := 2.5"/>'
+        '<SetBlackboard value="{y}" output_key="x"/></Sequence>',
+        aiobt=([E], {"x": ("int", 1), "y": ("double", 2.5)}),
+        oracle=([S], {"x": ("double", 2.5), "y": ("double", 2.5)}),
+        reason="aiobt treats the entry as an int, as its scripts do (x := 2.5 fails too)",
     ),
     Case(
         "set-copy-equals",

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from enum import IntEnum
+
 import pytest
 
 import aiobt
@@ -166,14 +168,93 @@ async def test_untyped_destination_takes_the_value_and_stays_untyped() -> None:
     assert (entry.value, entry.type, entry.sequence_id) == (5, None, 2)
 
 
-async def test_copy_of_a_number_that_fits_a_typed_destination_is_converted() -> None:
-    """Differs from BT.CPP, whose set<Any> refuses any other type ("once declared ...")."""
+async def test_copy_of_another_number_type_onto_a_typed_destination_is_an_error() -> None:
+    """As BT.CPP's set<Any>: even a number that would fit is refused."""
     bb = Blackboard.create()
     bb.set("x", 1.5)
     bb.set("y", 3)
     tree = make_tree('<SetBlackboard value="{y}" output_key="x"/>', bb)
+    error = await tick_error(tree)
+    assert str(error) == (
+        "Exception in node 'SetBlackboard::1' [SetBlackboard]: Blackboard::set(x): once "
+        "declared, the type of a port shall not change. Previously declared type [float], "
+        "current type [int]"
+    )
+    assert bb.get("x") == 1.5
+
+
+@pytest.mark.parametrize("made_by", ["script", "blackboard"])
+async def test_copy_of_text_onto_a_double_entry_that_does_not_convert_is_an_error(
+    made_by: str,
+) -> None:
+    """Issue 12: a double entry and a string entry, as BT.CPP ("Can't convert string"),
+    whether the double entry is typed (bb.set) or was made by a script (x := 1.5)."""
+    bb = Blackboard.create()
+    script = ""
+    if made_by == "script":
+        script = "<Script code=\"x := 1.5; s := 'abc'\"/>"
+    else:
+        bb.set("x", 1.5)
+        bb.set("s", "abc")
+    tree = make_tree(
+        f'<Sequence>{script}<SetBlackboard value="{{s}}" output_key="x"/></Sequence>', bb
+    )
+    error = await tick_error(tree)
+    assert str(error).endswith(
+        "[SetBlackboard]: Can't convert string [abc] to type [float]: Can't convert string "
+        "[abc] to double"
+    )
+    assert bb.get("x") == 1.5
+
+
+@pytest.mark.parametrize(
+    ("script", "literal", "expected"),
+    [
+        ("v := 1", "42", 42),
+        ("v := 1.5", "42", 42.0),
+        ("v := 1", "4.5", 4),  # the int converter takes the longest integer prefix
+        ("v := 'text'", "42", "42"),  # a string entry stays a string entry
+    ],
+)
+async def test_literal_into_a_script_entry_takes_the_type_of_its_value(
+    script: str, literal: str, expected: object
+) -> None:
+    """Issue 12: ``value := 1`` then ``value="42"`` gives the int 42, not the string '42'
+    (BT.CPP stores an empty value: docs/differences.md). The entry stays untyped."""
+    tree = make_tree(
+        f'<Sequence><Script code="{script}"/>'
+        f'<SetBlackboard value="{literal}" output_key="v"/></Sequence>'
+    )
     assert await tick(tree) is SUCCESS
-    assert (bb.get("x"), type(bb.get("x"))) == (3.0, float)
+    entry = tree.root_blackboard().get_entry("v")
+    assert entry is not None
+    assert (entry.value, type(entry.value), entry.type) == (expected, type(expected), None)
+
+
+async def test_literal_into_a_script_int_entry_that_does_not_convert_is_an_error() -> None:
+    tree = make_tree(
+        '<Sequence><Script code="v := 1"/><SetBlackboard value="abc" output_key="v"/></Sequence>'
+    )
+    error = await tick_error(tree)
+    assert str(error).endswith(
+        "Can't convert string [abc] to type [int]: Can't convert string [abc] to integer"
+    )
+    assert tree.root_blackboard().get("v") == 1
+
+
+async def test_literal_into_a_script_enum_entry_uses_the_scripting_enums() -> None:
+    factory = aiobt.BehaviorTreeFactory()
+    factory.register_scripting_enum("GREEN", 2)
+
+    class Color(IntEnum):
+        RED = 1
+        GREEN = 2
+
+    bb = Blackboard.create()
+    bb.create_entry("c").value = Color.RED
+    tree = factory.create_tree_from_text(wrap('<SetBlackboard value="GREEN" output_key="c"/>'), bb)
+    assert await tick(tree) is SUCCESS
+    assert bb.get("c") is Color.GREEN
 
 
 async def test_type_clash_with_typed_destination_is_a_blackboard_error() -> None:
