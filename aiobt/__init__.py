@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from .blackboard import Blackboard as Blackboard
 from .blackboard import Entry as Entry
+from .convert import register_converter as register_converter
 from .errors import BehaviorTreeError as BehaviorTreeError
 from .errors import BlackboardError as BlackboardError
 from .errors import ExecutionError as ExecutionError
@@ -81,4 +82,5 @@ __all__ = (
     "bidirectional_port",
     "input_port",
     "output_port",
+    "register_converter",
 )

@@ -15,9 +15,12 @@ __all__ = ("EMPTY", "Blackboard", "Entry", "copy_into", "is_strongly_typed", "ty
 # EMPTY and copy_into live in aiobt._empty and aiobt.convert; they are part of this
 # module's API too.
 
+import asyncio
+import sys
+import threading
 import weakref
 from collections.abc import Callable, Iterator
-from typing import Any
+from typing import Any, Final
 
 from aiobt._empty import EMPTY
 from aiobt.convert import (
@@ -28,7 +31,12 @@ from aiobt.convert import (
     copy_into,
     is_casting_safe,
 )
-from aiobt.errors import BlackboardError
+from aiobt.errors import BlackboardError, TreeStateError
+
+#: A watcher list is pruned of dead watchers when it reaches this size, then when it doubles.
+_PRUNE_AT: Final = 16
+_NO_DEFAULT: Final[Any] = object()
+_get_ident = threading.get_ident
 
 
 class Entry:
@@ -85,6 +93,26 @@ def _check_int64(key: str, value: object) -> None:
             raise BlackboardError(f"Blackboard::set({key}): {exc}", key) from None
 
 
+class _Watcher:
+    """A weakly held callback, and how to tell whether its object (a tree) runs now."""
+
+    __slots__ = ("ref", "running")
+
+    def __init__(
+        self, ref: weakref.WeakMethod[Callable[[], None]], running: Callable[[Any], bool] | None
+    ) -> None:
+        self.ref = ref
+        self.running = running
+
+
+def _event_loop_runs_here() -> bool:
+    """An asyncio loop or a trio run is active in the calling thread."""
+    if asyncio.events._get_running_loop() is not None:
+        return True
+    trio = sys.modules.get("trio")
+    return trio is not None and bool(trio.lowlevel.in_trio_run())
+
+
 class Blackboard:
     """Entries by key, with an optional parent scope (BT.CPP ``Blackboard``).
 
@@ -92,11 +120,31 @@ class Blackboard:
     remapped key is looked up in the parent under its external name; else, with autoremap
     on, a non-private key (not starting with ``_``) is looked up in the parent.
 
-    Use :meth:`create`; ``bb[key]`` is ``bb.get(key)``, ``key in bb`` is
-    ``bb.get_entry(key) is not None``.
+    Use :meth:`create`. ``bb[key]`` is ``bb.get(key)``; ``bb.get(key, default)`` returns
+    ``default`` instead of raising. ``key in bb`` says whether the entry *holds a value*
+    (``bb.get(key)`` would succeed); an entry can also be *declared* and still empty (the
+    loader declares the entry of every port ``{key}``, a script ``key := ...`` that failed):
+    ``bb.get_entry(key) is not None`` says that. ``bb.snapshot()`` is a plain ``dict`` of the
+    local values.
+
+    Threads: a blackboard belongs to the event loop of the trees that use it. While such a
+    tree is running (inside ``async with tree``, ``run()`` or ``tick_while_running()``),
+    ``set``/``unset`` from a thread that runs no event loop raise ``TreeStateError``: the
+    write would race with the tree's ticks and could not wake it. From a worker thread, hand
+    the write to the loop: ``anyio.from_thread.run_sync(bb.set, key, value)``. Before and
+    after the trees run, any thread may write.
     """
 
-    __slots__ = ("__weakref__", "_autoremap", "_parent", "_remapping", "_storage", "_watchers")
+    __slots__ = (
+        "__weakref__",
+        "_autoremap",
+        "_loop_thread",
+        "_parent",
+        "_prune_at",
+        "_remapping",
+        "_storage",
+        "_watchers",
+    )
 
     def __init__(self, parent: Blackboard | None = None) -> None:
         #: Local entries. Invariant: no key starts with '@' (the script compiler relies on a
@@ -108,8 +156,13 @@ class Blackboard:
         self._autoremap = False
         #: Called after ``set``/``unset``: the trees using this blackboard, which then tick
         #: again (a reactive condition may see the change). Weak: a tree that is gone is
-        #: dropped, the blackboard does not keep it alive.
-        self._watchers: list[weakref.WeakMethod[Callable[[], None]]] = []
+        #: dropped, the blackboard does not keep it alive. Invariant: at most twice the live
+        #: watchers plus _PRUNE_AT entries (dead ones are pruned as watchers are added).
+        self._watchers: list[_Watcher] = []
+        self._prune_at = _PRUNE_AT
+        #: The last thread seen writing with an event loop running in it: writes from it
+        #: skip the thread check (a cache; 0 = none yet).
+        self._loop_thread = 0
 
     @classmethod
     def create(cls, parent: Blackboard | None = None) -> Blackboard:
@@ -245,21 +298,57 @@ class Blackboard:
 
     # -- values ---------------------------------------------------------------------------
 
-    def add_watcher(self, callback: Callable[[], None]) -> None:
+    def add_watcher(
+        self, callback: Callable[[], None], running: Callable[[Any], bool] | None = None
+    ) -> None:
         """Call the bound method ``callback`` after every ``set``/``unset`` on this
-        blackboard (held weakly)."""
-        self._watchers.append(weakref.WeakMethod(callback))
+        blackboard. It is held weakly: once its object is gone the watcher is dropped.
+
+        Args:
+            callback: a bound method (``obj.method``).
+            running: ``running(obj)`` says whether ``obj`` (a tree's state) is running now;
+                while one is, writes from a thread without an event loop are refused.
+        """
+        watchers = self._watchers
+        if len(watchers) >= self._prune_at:
+            watchers[:] = [w for w in watchers if w.ref() is not None]
+            self._prune_at = max(_PRUNE_AT, 2 * len(watchers))
+        watchers.append(_Watcher(weakref.WeakMethod(callback), running))
+
+    @property
+    def watcher_count(self) -> int:
+        """How many watchers are registered (dead ones not pruned yet included)."""
+        return len(self._watchers)
 
     def _notify(self) -> None:
-        alive = False
-        for ref in self._watchers:
-            callback = ref()
+        watchers = self._watchers
+        dead = False
+        for watcher in watchers:
+            callback = watcher.ref()
             if callback is None:
-                continue
-            alive = True
-            callback()
-        if not alive:
-            self._watchers.clear()
+                dead = True
+            else:
+                callback()
+        if dead:
+            watchers[:] = [w for w in watchers if w.ref() is not None]
+
+    def _check_thread(self, operation: str, key: str) -> None:
+        """Before a write by a thread not known to run an event loop: refuse it while a
+        tree using this blackboard is running."""
+        if _event_loop_runs_here():
+            self._loop_thread = _get_ident()
+            return
+        for watcher in self._watchers:
+            running = watcher.running
+            owner = getattr(watcher.ref(), "__self__", None)
+            if running is not None and owner is not None and running(owner):
+                raise TreeStateError(
+                    f"Blackboard.{operation}('{key}') was called from a thread that runs no "
+                    "event loop while a tree using this blackboard is running: the write "
+                    "would race with the tree's ticks and could not wake it. Write from the "
+                    f"event loop's thread, e.g. anyio.from_thread.run_sync(bb.{operation}, "
+                    "...) in a thread started by anyio.to_thread.run_sync"
+                )
 
     def set(self, key: str, value: object) -> None:
         """Write ``value`` to ``key`` with BT.CPP's type-lock rules (spec §4.4).
@@ -275,6 +364,8 @@ class Blackboard:
             BlackboardError: the value breaks the entry's type lock, or is an ``int`` outside
                 the int64 range.
         """
+        if self._watchers and _get_ident() != self._loop_thread:
+            self._check_thread("set", key)
         entry = self._storage.get(key)
         if entry is not None:
             declared = entry.type
@@ -332,25 +423,43 @@ class Blackboard:
             raise BlackboardError(f"Blackboard::set({key}): {exc}", key) from None
         entry.sequence_id += 1
 
-    def get(self, key: str) -> Any:
-        """The value of ``key``.
+    def get(self, key: str, default: Any = _NO_DEFAULT) -> Any:
+        """The value of ``key`` (following the lookup rules), or ``default`` when given and
+        the entry is missing or empty (like ``dict.get``, but without a default it raises).
 
         Raises:
-            BlackboardError: (a ``KeyError``) there is no such entry, or it is empty.
+            BlackboardError: (a ``KeyError``) no default, and there is no such entry or it is
+                empty.
         """
         entry = self.get_entry(key)
         if entry is None:
+            if default is not _NO_DEFAULT:
+                return default
             raise BlackboardError(f"Blackboard.get() error. Missing key [{key}]", key)
         value = entry.value
         if value is EMPTY:
+            if default is not _NO_DEFAULT:
+                return default
             raise BlackboardError(
                 f"Blackboard.get() error. Entry [{key}] hasn't been initialized, yet", key
             )
         return value
 
+    def snapshot(self) -> dict[str, Any]:
+        """The local entries that hold a value, as a new plain ``dict`` (key -> value).
+
+        Entries of a parent reached through remapping or autoremap are not included (they
+        are the parent's: ``bb.parent.snapshot()``), nor declared entries that are empty.
+        The values are not copied: a mutable value is the same object.
+        """
+        return {key: e.value for key, e in self._storage.items() if e.value is not EMPTY}
+
     def unset(self, key: str) -> None:
         """Remove the local entry ``key`` (no remapping, no ``@``); a missing key is a no-op."""
-        if self._storage.pop(key, None) is not None and self._watchers:
+        watchers = self._watchers
+        if watchers and _get_ident() != self._loop_thread:
+            self._check_thread("unset", key)
+        if self._storage.pop(key, None) is not None and watchers:
             self._notify()
 
     def get_keys(self) -> list[str]:
@@ -364,7 +473,11 @@ class Blackboard:
         self.set(key, value)
 
     def __contains__(self, key: object) -> bool:
-        return isinstance(key, str) and self.get_entry(key) is not None
+        """``key`` has an entry that holds a value (not just declared: see the class)."""
+        if not isinstance(key, str):
+            return False
+        entry = self.get_entry(key)
+        return entry is not None and entry.value is not EMPTY
 
     def __iter__(self) -> Iterator[str]:
         return iter(list(self._storage))

@@ -458,9 +458,37 @@ def _list_element(target: object) -> object | None:
 
 
 def register_converter(target: object, converter: Callable[[str], object]) -> None:
-    """Teach :func:`convert_from_string` a new target type (BT.CPP's convertFromString<T>
-    specialisation). ``converter(text)`` must raise ``ValueError`` on bad text."""
-    _custom_converters[target] = converter
+    """Teach aiobt to read ports of type ``target`` from text (BT.CPP's
+    ``convertFromString<T>`` specialisation).
+
+    With it, a port ``input_port("goal", Pose)`` accepts a literal in the XML
+    (``goal="1.5;2.0"``, converted once when the tree is created: a bad literal is a load
+    error naming the file, line, node and port) and a string entry of the blackboard
+    (converted when read). Without it such a literal is refused when the tree is loaded.
+
+    Example::
+
+        def parse_pose(text: str) -> Pose:
+            x, y = text.split(";")  # a ValueError (or any Exception) means "bad text"
+            return Pose(float(x), float(y))
+
+        aiobt.register_converter(Pose, parse_pose)
+
+    Args:
+        target: the port type (a class, or a typing form such as ``list[Pose]``).
+        converter: ``converter(text) -> value``. Any ``Exception`` it raises is reported
+            as a ``ValueError`` "Can't convert string [text] to Pose: ..."; register it
+            before creating the trees that use it. A later registration replaces it.
+    """
+    name = _type_name(target)
+
+    def convert(text: str) -> object:
+        try:
+            return converter(text)
+        except Exception as exc:
+            raise ValueError(f"Can't convert string [{text}] to {name}: {exc}") from exc
+
+    _custom_converters[target] = convert
 
 
 def converter_for(

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import gc
 from enum import IntEnum
 
 import pytest
 
+import aiobt
 from aiobt.blackboard import EMPTY, Blackboard, Entry, copy_into, is_strongly_typed, type_name
 from aiobt.errors import BlackboardError
 
@@ -52,11 +54,100 @@ def test_get_missing_key_raises_keyerror() -> None:
 def test_get_empty_entry_raises_not_initialized() -> None:
     bb = Blackboard.create()
     bb.create_entry("e", int)
-    assert "e" in bb
+    assert "e" not in bb  # declared, but holds no value
     with pytest.raises(BlackboardError) as info:
         bb.get("e")
     assert str(info.value) == "Blackboard.get() error. Entry [e] hasn't been initialized, yet"
     assert "initialized" in str(info.value)
+
+
+class TestErgonomics:
+    """``get(key, default)``, ``in`` (holds a value) and ``snapshot()`` (issue 12)."""
+
+    def test_get_with_a_default_returns_it_for_missing_and_empty_entries(self) -> None:
+        bb = Blackboard.create()
+        bb.create_entry("declared", int)
+        bb.set("zero", 0)
+        assert bb.get("missing", 7) == 7
+        assert bb.get("declared", None) is None
+        assert bb.get("zero", 7) == 0  # a falsy value is a value
+        with pytest.raises(BlackboardError, match=r"Missing key \[missing\]"):
+            bb.get("missing")
+
+    def test_get_with_a_default_follows_the_lookup_rules(self) -> None:
+        parent = Blackboard.create()
+        parent.set("outer", 1)
+        child = Blackboard.create(parent)
+        child.add_subtree_remapping("inner", "outer")
+        assert child.get("inner", 0) == 1
+        assert child.get("outer", 0) == 0  # not remapped, no autoremap
+        assert child.get("@outer", 0) == 1
+
+    def test_in_says_whether_the_entry_holds_a_value(self) -> None:
+        bb = Blackboard.create()
+        bb.create_entry("declared")
+        bb.set("none", None)
+        assert "declared" not in bb
+        assert bb.get_entry("declared") is not None  # declared
+        assert "none" in bb  # None is a value
+        assert "missing" not in bb
+        assert bb.get_entry("missing") is None
+        assert 3 not in bb
+
+    def test_snapshot_is_a_plain_dict_of_the_local_values(self) -> None:
+        parent = Blackboard.create()
+        parent.set("outer", 1)
+        bb = Blackboard.create(parent)
+        bb.enable_autoremap()
+        bb.create_local_entry("x", 2)
+        bb.create_entry("_empty_local", int)
+        bb.set("_s", "text")
+        snapshot = bb.snapshot()
+        assert snapshot == {"x": 2, "_s": "text"}
+        assert type(snapshot) is dict
+        snapshot["x"] = 99
+        assert bb.get("x") == 2  # a copy of the mapping
+        assert parent.snapshot() == {"outer": 1}
+
+
+class TestWatchers:
+    """A blackboard shared by many trees keeps a bounded list of watchers (issue 12)."""
+
+    class _Tree:
+        def on_write(self) -> None:
+            self.writes = getattr(self, "writes", 0) + 1
+
+    def test_dead_watchers_are_pruned_as_new_ones_are_added(self) -> None:
+        bb = Blackboard.create()
+        keep = [self._Tree() for _ in range(3)]
+        for owner in keep:
+            bb.add_watcher(owner.on_write)
+        for _ in range(50_000):
+            bb.add_watcher(self._Tree().on_write)  # dead as soon as added
+            assert bb.watcher_count <= 2 * len(keep) + 16
+        bb.set("k", 1)
+        assert [owner.writes for owner in keep] == [1, 1, 1]
+
+    def test_live_watchers_are_kept(self) -> None:
+        bb = Blackboard.create()
+        owners = [self._Tree() for _ in range(100)]
+        for owner in owners:
+            bb.add_watcher(owner.on_write)
+        assert bb.watcher_count == 100
+        bb.set("k", 1)
+        assert all(owner.writes == 1 for owner in owners)
+
+    def test_trees_sharing_a_blackboard_leave_a_bounded_watcher_list(self) -> None:
+        shared = Blackboard.create()
+        factory = aiobt.BehaviorTreeFactory()
+        factory.register_behavior_tree_from_text(
+            '<root BTCPP_format="4"><BehaviorTree ID="M"><AlwaysSuccess/></BehaviorTree></root>'
+        )
+        for count in range(1, 3_001):
+            factory.create_tree("M", Blackboard.create(shared))
+            if count % 100 == 0:
+                gc.collect()  # trees hold reference cycles: at most 100 are alive here
+            assert shared.watcher_count <= 2 * 100 + 16
 
 
 def test_get_keys_lists_local_keys_only() -> None:

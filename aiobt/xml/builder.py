@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Final
 
 from .._context import TreeContext
-from ..blackboard import Blackboard
+from ..blackboard import Blackboard, is_strongly_typed
 from ..convert import convert_from_string, converter_for, parse_number_literal
 from ..errors import LogicError, PortError, ScriptSyntaxError, UnknownNodeError, XMLError
 from ..nodes.control_node import ControlNode
@@ -186,7 +186,7 @@ class _Builder:
         for scope in scopes:
             if scope is not None and id(scope) not in seen:
                 seen.add(id(scope))
-                scope.add_watcher(self.context.on_blackboard_write)
+                scope.add_watcher(self.context.on_blackboard_write, _in_scope)
 
     def _definition(self, tree_id: str, element: NodeElement | None) -> TreeDefinition:
         definition = self.factory.tree_definition(tree_id)
@@ -322,10 +322,15 @@ class _Builder:
         key = blackboard_key(info.name, value)
         target = info.type
         if key is None:
-            if target is None or target is str or target is object:
+            if not is_strongly_typed(target) or target is str:
                 return
             if converter_for(target) is None:
-                return
+                raise PortError(
+                    f'{_where(element)}: The port with name "{info.name}" and value "{value}" '
+                    f"can not be converted to {_type_name(target)}: no string converter for "
+                    "this type. Register one with aiobt.register_converter("
+                    f"{_type_name(target)}, parse), or pass the value through the blackboard"
+                )
             try:
                 converted = convert_from_string(value, target, self.enums)
             except ValueError as exc:
@@ -449,6 +454,12 @@ def _ensure_recursion_limit(depth: int) -> None:
     needed = depth * _FRAMES_PER_LEVEL + _FRAME_MARGIN
     if sys.getrecursionlimit() < needed:
         sys.setrecursionlimit(needed)
+
+
+def _in_scope(context: TreeContext) -> bool:
+    """Whether the tree of ``context`` is running (its scope is open): the blackboard then
+    refuses writes from threads without an event loop."""
+    return context.task_group is not None
 
 
 def _attach(parent: TreeNode, child: TreeNode) -> None:

@@ -107,7 +107,7 @@ async def test_script_code_from_blackboard_that_becomes_empty_does_nothing() -> 
         bb.set("prog", "")
         bb.unset("n")
         assert await tree.tick_exactly_once() is SUCCESS
-    assert "n" not in bb
+    assert bb.get_entry("n") is None
 
 
 async def test_script_code_from_blackboard_with_syntax_error_fails_the_tick() -> None:

@@ -60,7 +60,7 @@ async def test_scripts_no_longer_see_an_unset_entry() -> None:
         '<Script code="b := a"/></Sequence>'
     )
     await tick_error(tree, "Variable not found: a")
-    assert "a" not in tree.root_blackboard()
+    assert tree.root_blackboard().get_entry("a") is None
 
 
 async def test_unset_key_from_blackboard_names_the_entry() -> None:
@@ -115,4 +115,4 @@ async def test_unset_halt_resets_status_only() -> None:
         assert node.status is NodeStatus.IDLE
         bb.set("a", 1)
         assert await tree.tick_exactly_once() is SUCCESS
-    assert "a" not in bb
+    assert bb.get_entry("a") is None
