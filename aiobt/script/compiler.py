@@ -25,7 +25,6 @@ import ast
 import bisect
 import collections
 import gc
-import itertools
 import linecache
 import weakref
 from collections.abc import Callable, Iterator, Sequence
@@ -94,7 +93,39 @@ _STRING_ORDER: Final[dict[str, type[ast.cmpop]]] = {
     "!=": ast.NotEq,
 }
 
-_filenames = itertools.count(1)
+class _NamePool:
+    """The ``<aiobt script #N>`` filenames of compiled scripts.
+
+    CPython keeps every distinct filename given to compile() alive for good (about 70 bytes
+    each), so a service compiling ever new script texts (code read from the blackboard) must
+    reuse them: a name is released when the code compiled under it is gone, and taken again
+    before a new one is made. The names made are bounded by the scripts alive at once (the
+    compile cache of aiobt.script holds 1,024), not by the scripts ever compiled.
+    """
+
+    def __init__(self) -> None:
+        self._free: list[str] = []
+        #: How many distinct names were made.
+        self.made = 0
+
+    def take(self) -> str:
+        try:
+            return self._free.pop()
+        except IndexError:
+            self.made += 1
+            return f"<aiobt script #{self.made}>"
+
+    def give_back(self, filename: str) -> None:
+        """``filename`` was taken but not used."""
+        self._free.append(filename)
+
+    def release(self, filename: str) -> None:
+        """The code of ``filename`` is gone: drop its source lines and reuse the name."""
+        linecache.cache.pop(filename, None)
+        self._free.append(filename)
+
+
+_names = _NamePool()
 
 
 def _annotate(exc: ScriptError, source: str) -> None:
@@ -974,7 +1005,7 @@ def compile_program(program: Program) -> Callable[..., Any]:
         ScriptSyntaxError: the script is too large or complex for Python to compile.
     """
     size = sum(1 for statement in program.statements for _ in iter_nodes(statement))
-    filename = f"<aiobt script #{next(_filenames)}>"
+    filename = _names.take()
     # Large scripts build hundreds of thousands of AST nodes: the cyclic GC would rescan them
     # over and over while they are built, for nothing (they hold no cycles).
     collecting = gc.isenabled()
@@ -983,6 +1014,7 @@ def compile_program(program: Program) -> Callable[..., Any]:
         module = _Compiler(program, inline=size <= INLINE_LIMIT).compile()
         code = compile(module, filename, "exec", dont_inherit=True)
     except (RecursionError, SyntaxError, MemoryError, ValueError) as exc:
+        _names.give_back(filename)
         raise ScriptSyntaxError(
             f"Script too complex to compile ({type(exc).__name__}: {exc})", program.source, 0
         ) from None
@@ -991,10 +1023,14 @@ def compile_program(program: Program) -> Callable[..., Any]:
             gc.enable()
     namespace: dict[str, Any] = {"__builtins__": {}, **_HELPERS}
     exec(code, namespace)  # the code object built from our AST, never from user text
-    function = namespace[_FUNCTION_NAME]
+    # Popped, not read: the namespace is the function's globals, and a reference back from
+    # it would be a cycle that only the cyclic GC frees.
+    function = namespace.pop(_FUNCTION_NAME)
     function.__name__ = function.__qualname__ = f"<aiobt script {_short(program.source)!r}>"
     lines = program.source.splitlines(keepends=True) or [""]
     linecache.cache[filename] = (len(program.source), None, lines, filename)
     # Scripts re-parsed at run time (code read from the blackboard) must not pile up here.
-    weakref.finalize(function, linecache.cache.pop, filename, None)
+    # Tied to the code object, not the function: a traceback still showing a frame of this
+    # script keeps the code, and with it these lines and this name.
+    weakref.finalize(function.__code__, _names.release, filename)
     return function  # type: ignore[no-any-return]
