@@ -112,6 +112,8 @@ class NodeConfig:
 
 
 _NO_OBSERVERS: list[StatusCallback] = []
+#: ``get_input()`` without a default.
+_NO_VALUE: Any = object()
 
 
 class TreeNode:
@@ -367,13 +369,19 @@ class TreeNode:
         return iter(())
 
     # -- ports --------------------------------------------------------------------------------
-    def get_input(self, port: str, default: Any = None) -> Any:
+    def get_input(self, port: str, default: Any = _NO_VALUE) -> Any:
         """Read an input port: its literal, or its blackboard entry, converted to its type.
+
+        A port not given in the XML reads its declared default (a value default is cast to
+        the port's type). ``default``, when passed, is returned instead of raising when there
+        is no value to read: the port has neither an XML value nor a declared default, or its
+        entry is missing or empty. A value that does not convert still raises.
 
         Raises:
             PortError: the node type does not declare ``port``.
             BlackboardError: the port refers to an entry that is missing or empty, or no
-                value was given and the port has no default.
+                value was given and the port has no default (without ``default``); the value
+                does not convert to the port's type.
         """
         source = self._inputs.get(port)
         if source is None:
@@ -384,6 +392,8 @@ class TreeNode:
                     f"doesn't contain the key: [{port}]"
                 )
             if not info.has_default:
+                if default is not _NO_VALUE:
+                    return default
                 raise BlackboardError(
                     f"get_input() of node '{self.full_path}' failed because neither the "
                     f"manifest nor the XML contain the key: [{port}]",
@@ -400,6 +410,8 @@ class TreeNode:
             return value
         entry = self.config.blackboard.get_entry(source)
         if entry is None or entry.value is EMPTY:
+            if default is not _NO_VALUE:
+                return default
             raise BlackboardError(
                 f"get_input() of node '{self.full_path}' failed because it was unable to find "
                 f"the key [{port}] remapped to [{source}]",

@@ -93,6 +93,7 @@ _STRING_ORDER: Final[dict[str, type[ast.cmpop]]] = {
     "!=": ast.NotEq,
 }
 
+
 class _NamePool:
     """The ``<aiobt script #N>`` filenames of compiled scripts.
 

@@ -211,3 +211,31 @@ async def test_class_registered_with_other_ports_reads_those() -> None:
         tree.root_blackboard().set("v", "7")
         assert await tree.run() is NodeStatus.SUCCESS
     assert reads == [("n", 7), ("n", 9)]
+
+
+async def test_get_input_default_is_returned_when_there_is_no_value() -> None:
+    seen: list[object] = []
+    factory = BehaviorTreeFactory()
+
+    def probe(node: Any) -> bool:
+        seen.append(node.get_input("count", -1))  # not in the XML, no declared default
+        seen.append(node.get_input("speed", -1))  # the declared default wins
+        return True
+
+    factory.register_simple_action("Probe", probe, PORTS)
+    tree = factory.create_tree_from_text(
+        '<root BTCPP_format="4"><BehaviorTree ID="M"><Probe/></BehaviorTree></root>'
+    )
+    assert await tree.run() is NodeStatus.SUCCESS
+    seen_empty: list[object] = []
+
+    def empty(node: Any) -> bool:
+        seen_empty.append(node.get_input("count", 0))  # {n} declared, never written
+        return True
+
+    factory.register_simple_action("Empty", empty, PORTS)
+    tree = factory.create_tree_from_text(
+        '<root BTCPP_format="4"><BehaviorTree ID="E"><Empty count="{n}"/></BehaviorTree></root>'
+    )
+    assert await tree.run() is NodeStatus.SUCCESS
+    assert (seen, seen_empty) == ([-1, 1.5], [0])
