@@ -42,6 +42,7 @@ import re
 import typing
 from collections.abc import Callable, Mapping
 from enum import Enum, IntEnum
+from types import GenericAlias
 from typing import Any, Final
 
 from aiobt._empty import EMPTY
@@ -324,12 +325,18 @@ def cast_value(value: object, target: Any) -> object:
     Raises:
         ValueError: the conversion is not exact, or there is none.
     """
-    origin = typing.get_origin(target) or target
-    if not isinstance(origin, type):
+    kind = type(value)
+    # The common case first: the entry holds the port's type.
+    if kind is target and (kind is not int or INT64_MIN <= value <= INT64_MAX):  # type: ignore[operator]
         return value
+    origin: Any = target
+    if type(target) is GenericAlias or not isinstance(target, type):
+        origin = typing.get_origin(target)  # list[int] (a type on Python 3.10), typing forms
+        if not isinstance(origin, type):
+            return value
     if isinstance(value, origin) and not (origin is int and isinstance(value, bool)):
         if origin is int:
-            return check_int64(value)  # type: ignore[arg-type]
+            return check_int64(value)
         return value
     if _is_number(value):
         number: Any = value

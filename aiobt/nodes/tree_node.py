@@ -13,7 +13,7 @@ from collections.abc import Callable, Iterator, Mapping
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..blackboard import EMPTY
-from ..convert import cast_value, convert_from_string
+from ..convert import INT64_MAX, INT64_MIN, cast_value, convert_from_string
 from ..errors import BlackboardError, LogicError, NodeExecutionError, PortError
 from ..ports import PortInfo, PortsList, blackboard_key
 from ..script import to_bool
@@ -420,7 +420,11 @@ class TreeNode:
         value = entry.value
         info = self._port_info.get(port)
         target = info.type if info is not None else None
-        if isinstance(value, str) and target is not str and target is not None:
+        if target is None or target is object:
+            return value
+        if type(value) is target and (target is not int or INT64_MIN <= value <= INT64_MAX):
+            return value  # the entry holds the port's type (an int within int64)
+        if isinstance(value, str) and target is not str:
             return self._convert(port, value)
         return self._cast(port, target, value)
 
