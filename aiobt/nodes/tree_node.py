@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterator, Mapping
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..blackboard import EMPTY
-from ..convert import convert_from_string, number_to_string
+from ..convert import INT64_MAX, INT64_MIN, cast_value, convert_from_string
 from ..errors import BlackboardError, LogicError, NodeExecutionError, PortError
 from ..ports import PortInfo, PortsList, blackboard_key
 from ..script import to_bool
@@ -78,6 +78,7 @@ class NodeConfig:
         "blackboard",
         "enums",
         "input_ports",
+        "manifest_ports",
         "other_attributes",
         "output_ports",
         "path",
@@ -94,6 +95,7 @@ class NodeConfig:
         path: str = "",
         uid: int = 0,
         other_attributes: Mapping[str, str] | None = None,
+        manifest_ports: PortsList | None = None,
     ) -> None:
         self.blackboard = blackboard
         #: port name -> the text given in the XML, or the default's text.
@@ -103,9 +105,16 @@ class NodeConfig:
         self.path = path
         self.uid = uid
         self.other_attributes: dict[str, str] = dict(other_attributes or {})
+        #: The ports the node type was registered with (BT.CPP ``config.manifest``): they
+        #: win over the class's ``provided_ports()``, so a function registered with
+        #: ``register_simple_action(..., ports=[...])`` or a class registered with other
+        #: ports reads its ports with their types and defaults. None: the class's ports.
+        self.manifest_ports: PortsList | None = manifest_ports
 
 
 _NO_OBSERVERS: list[StatusCallback] = []
+#: ``get_input()`` without a default.
+_NO_VALUE: Any = object()
 
 
 class TreeNode:
@@ -149,7 +158,10 @@ class TreeNode:
         #: the node again would change nothing until ``_wake()`` is called. Parents with many
         #: children (Parallel) skip quiet children, so a tick costs what changed.
         self._quiet = False
-        self._port_info: dict[str, PortInfo] = {p.name: p for p in self.provided_ports()}
+        declared = config.manifest_ports
+        if declared is None:
+            declared = self.provided_ports()
+        self._port_info: dict[str, PortInfo] = {p.name: p for p in declared}
         #: port name -> a converted literal or a blackboard key, resolved once.
         self._inputs: dict[str, _Literal | str] = {}
         self._outputs: dict[str, str | None] = {}
@@ -388,13 +400,19 @@ class TreeNode:
         return iter(())
 
     # -- ports --------------------------------------------------------------------------------
-    def get_input(self, port: str, default: Any = None) -> Any:
+    def get_input(self, port: str, default: Any = _NO_VALUE) -> Any:
         """Read an input port: its literal, or its blackboard entry, converted to its type.
+
+        A port not given in the XML reads its declared default (a value default is cast to
+        the port's type). ``default``, when passed, is returned instead of raising when there
+        is no value to read: the port has neither an XML value nor a declared default, or its
+        entry is missing or empty. A value that does not convert still raises.
 
         Raises:
             PortError: the node type does not declare ``port``.
             BlackboardError: the port refers to an entry that is missing or empty, or no
-                value was given and the port has no default.
+                value was given and the port has no default (without ``default``); the value
+                does not convert to the port's type.
         """
         source = self._inputs.get(port)
         if source is None:
@@ -405,12 +423,17 @@ class TreeNode:
                     f"doesn't contain the key: [{port}]"
                 )
             if not info.has_default:
+                if default is not _NO_VALUE:
+                    return default
                 raise BlackboardError(
                     f"get_input() of node '{self.full_path}' failed because neither the "
                     f"manifest nor the XML contain the key: [{port}]",
                     port,
                 )
-            return info.default
+            # A text default is in config.input_ports (the builder put it there); a value
+            # default is cast to the port's type, as BT.CPP does (default=1 on a float port
+            # reads 1.0).
+            return self._cast(port, info.type, info.default)
         if isinstance(source, _Literal):
             value = source.value
             if value is _UNCONVERTED:
@@ -418,6 +441,8 @@ class TreeNode:
             return value
         entry = self.config.blackboard.get_entry(source)
         if entry is None or entry.value is EMPTY:
+            if default is not _NO_VALUE:
+                return default
             raise BlackboardError(
                 f"get_input() of node '{self.full_path}' failed because it was unable to find "
                 f"the key [{port}] remapped to [{source}]",
@@ -428,9 +453,22 @@ class TreeNode:
         target = info.type if info is not None else None
         if target is None or target is object:
             return value
+        if type(value) is target and (target is not int or INT64_MIN <= value <= INT64_MAX):
+            return value  # the entry holds the port's type (an int within int64)
         if isinstance(value, str) and target is not str:
             return self._convert(port, value)
-        return _cast(value, target, self.full_path, port)
+        return self._cast(port, target, value)
+
+    def _cast(self, port: str, target: Any, value: object) -> object:
+        """A value that is not text as the port's type (numbers checked, see convert.py)."""
+        if target is None or target is object:
+            return value
+        try:
+            return cast_value(value, target)
+        except ValueError as exc:
+            raise BlackboardError(
+                f"get_input() of node '{self.full_path}' port [{port}]: {exc}", port
+            ) from None
 
     def _convert(self, port: str, text: str) -> object:
         info = self._port_info.get(port)
@@ -471,30 +509,3 @@ class _Unconverted:
 
 
 _UNCONVERTED: Any = _Unconverted()
-
-
-def _cast(value: object, target: Any, path: str, port: str) -> object:
-    """Numeric casts of blackboard values to a port's type, with BT.CPP's checks."""
-    if isinstance(value, target):
-        if target is int and isinstance(value, bool):
-            return int(value)
-        return value
-    try:
-        if target is float and isinstance(value, int):
-            return float(value)
-        if target is int and isinstance(value, float):
-            if value.is_integer():
-                return int(value)
-            raise ValueError("Invalid floating point to integer conversion")
-        if target is bool and isinstance(value, (int, float)):
-            if isinstance(value, int) and value not in (0, 1):
-                raise ValueError("Implicit casting to bool is not allowed")
-            return bool(value)
-        if isinstance(target, type) and issubclass(target, int) and isinstance(value, int):
-            return target(value)
-        if target is str and isinstance(value, (int, float)):
-            return number_to_string(value)
-    except ValueError as exc:
-        raise BlackboardError(f"get_input() of node '{path}' port [{port}]: {exc}", port) from None
-    # Types the port does not know how to cast (user objects) are passed through.
-    return value

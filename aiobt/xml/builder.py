@@ -12,15 +12,14 @@ __all__ = ("CONDITION_ATTRIBUTES", "MAX_TREE_DEPTH", "build_tree", "check_docume
 
 import difflib
 import itertools
-import re
 import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Final
 
 from .._context import TreeContext
-from ..blackboard import Blackboard
-from ..convert import convert_from_string, converter_for
+from ..blackboard import Blackboard, is_strongly_typed
+from ..convert import convert_from_string, converter_for, parse_number_literal
 from ..errors import LogicError, PortError, ScriptSyntaxError, UnknownNodeError, XMLError
 from ..nodes.control_node import ControlNode
 from ..nodes.decorator_node import DecoratorNode
@@ -53,8 +52,6 @@ MAX_TREE_DEPTH: Final = 5000
 #: headroom left for the caller's own frames and the nodes' code.
 _FRAMES_PER_LEVEL: Final = 4
 _FRAME_MARGIN: Final = 500
-_INTEGER: Final = re.compile(r"-?[0-9]+")
-_REAL: Final = re.compile(r"-?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
 _TRUE_WORDS: Final = {
     "true": True,
     "True": True,
@@ -189,7 +186,7 @@ class _Builder:
         for scope in scopes:
             if scope is not None and id(scope) not in seen:
                 seen.add(id(scope))
-                scope.add_watcher(self.context.on_blackboard_write)
+                scope.add_watcher(self.context.on_blackboard_write, _in_scope)
 
     def _definition(self, tree_id: str, element: NodeElement | None) -> TreeDefinition:
         definition = self.factory.tree_definition(tree_id)
@@ -261,6 +258,7 @@ class _Builder:
             path=path,
             uid=uid,
             other_attributes=others,
+            manifest_ports=manifest.ports,
         )
         node = self._construct(element, registration, name, config)
         for port, literal in literals.items():
@@ -324,10 +322,15 @@ class _Builder:
         key = blackboard_key(info.name, value)
         target = info.type
         if key is None:
-            if target is None or target is str or target is object:
+            if not is_strongly_typed(target) or target is str:
                 return
             if converter_for(target) is None:
-                return
+                raise PortError(
+                    f'{_where(element)}: The port with name "{info.name}" and value "{value}" '
+                    f"can not be converted to {_type_name(target)}: no string converter for "
+                    "this type. Register one with aiobt.register_converter("
+                    f"{_type_name(target)}, parse), or pass the value through the blackboard"
+                )
             try:
                 converted = convert_from_string(value, target, self.enums)
             except ValueError as exc:
@@ -392,13 +395,13 @@ class _Builder:
                 autoremap = flag
             elif is_valid_port_name(attribute):
                 given.add(attribute)
-                self._remap(child_bb, attribute, value)
+                self._remap(element, child_bb, attribute, value)
         for port in self._subtree_ports(subtree_id).values():
             if port.name in given:
                 continue
             if port.default is not None:
                 if not autoremap:
-                    self._remap(child_bb, port.name, port.default)
+                    self._remap(element, child_bb, port.name, port.default)
             elif not autoremap:
                 raise element.error(
                     f'In the <TreeNodesModel> the <Subtree ID="{subtree_id}"> is defining a '
@@ -423,22 +426,17 @@ class _Builder:
         return ports
 
     @staticmethod
-    def _remap(child_bb: Blackboard, port: str, value: str) -> None:
+    def _remap(element: NodeElement, child_bb: Blackboard, port: str, value: str) -> None:
         key = blackboard_key(port, value)
         if key is not None:
             child_bb.add_subtree_remapping(port, key)
-        else:
-            child_bb.create_local_entry(port, _subtree_literal(value))
-
-
-def _subtree_literal(text: str) -> object:
-    """BT.CPP 4.10 types SubTree literals: a whole integer -> int, a whole real -> float,
-    anything else stays the string."""
-    if _INTEGER.fullmatch(text):
-        return int(text)
-    if _REAL.fullmatch(text):
-        return float(text)
-    return text
+            return
+        # BT.CPP 4.10 types SubTree literals: "41" -> int, "4.5" -> float, "1;2" -> string.
+        try:
+            number = parse_number_literal(value)
+        except ValueError as exc:
+            raise element.error(f"{element.describe()} port [{port}]: {exc}") from None
+        child_bb.create_local_entry(port, value if number is None else number)
 
 
 def _ensure_recursion_limit(depth: int) -> None:
@@ -456,6 +454,12 @@ def _ensure_recursion_limit(depth: int) -> None:
     needed = depth * _FRAMES_PER_LEVEL + _FRAME_MARGIN
     if sys.getrecursionlimit() < needed:
         sys.setrecursionlimit(needed)
+
+
+def _in_scope(context: TreeContext) -> bool:
+    """Whether the tree of ``context`` is running (its scope is open): the blackboard then
+    refuses writes from threads without an event loop."""
+    return context.task_group is not None
 
 
 def _attach(parent: TreeNode, child: TreeNode) -> None:
