@@ -12,6 +12,8 @@ __all__ = ("TreeContext",)
 
 import asyncio
 import functools
+import math
+import time
 from collections.abc import Callable, Coroutine, Mapping
 from typing import Any, Protocol, TypeVar
 
@@ -27,6 +29,15 @@ from .errors import NodeExecutionError, TreeStateError
 
 StatusCallback = Callable[[float, Any, Any, Any], None]
 T = TypeVar("T")
+
+
+def check_halt_timeout(seconds: object) -> float:
+    """A valid halt timeout (seconds, >= 0, ``inf`` allowed), or a ValueError saying why."""
+    if not isinstance(seconds, (int, float)) or isinstance(seconds, bool):
+        raise TypeError(f"halt_timeout must be a number of seconds (got {seconds!r})")
+    if math.isnan(seconds) or seconds < 0:
+        raise ValueError(f"halt_timeout must be a number of seconds >= 0 (got {seconds!r})")
+    return float(seconds)
 
 
 class _Wakeable(Protocol):
@@ -51,7 +62,10 @@ class TreeContext:
 
     def __init__(self, enums: Mapping[str, int], halt_timeout: float) -> None:
         self.enums = enums
-        self.halt_timeout = halt_timeout
+        self.halt_timeout = check_halt_timeout(halt_timeout)
+        #: Wall-clock time minus the loop's clock, taken when the scope opened: observer
+        #: timestamps follow the loop's clock (virtual under aiobt.testing) from there.
+        self._epoch_offset: float | None = None
         #: Invariant: the same list object for the tree's whole life; nodes hold a reference.
         self.observers: list[StatusCallback] = []
         self.task_group: anyio.abc.TaskGroup | None = None
@@ -102,8 +116,18 @@ class TreeContext:
         self.task_group = task_group
         self.loop = loop
         self.tasks = create_action_tasks(task_group)
+        self._epoch_offset = time.time() - self.now()
+
+    def observer_time(self) -> float:
+        """The timestamp of a status change: the loop's clock, anchored to the wall clock
+        when the scope opened (plain wall-clock time outside the scope)."""
+        offset = self._epoch_offset
+        if offset is None:
+            return time.time()
+        return offset + self.now()
 
     def close(self) -> None:
+        self._epoch_offset = None
         self.task_group = None
         self.tasks = None
         self.loop = None

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from ._context import check_halt_timeout
+
 __all__ = ("BehaviorTreeFactory", "NodeManifest", "NodeRegistration")
 
 import enum
@@ -90,7 +92,7 @@ class BehaviorTreeFactory:
         halt_timeout: float = DEFAULT_HALT_TIMEOUT,
         reader_limits: ReaderLimits | None = None,
     ) -> None:
-        self.halt_timeout = halt_timeout
+        self.halt_timeout = check_halt_timeout(halt_timeout)
         self.reader_limits = reader_limits if reader_limits is not None else ReaderLimits()
         self._registrations: dict[str, NodeRegistration] = {}
         self._enums: dict[str, int] = {}

@@ -8,6 +8,7 @@ __all__ = ("MAX_RETICKS", "SubtreeInfo", "Tree")
 import asyncio
 import enum
 import math
+import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from types import TracebackType
@@ -16,10 +17,12 @@ from typing import TYPE_CHECKING
 import anyio
 import anyio.lowlevel
 
-from ._context import TreeContext
+from ._context import TreeContext, check_halt_timeout
 from ._tasks import ActionRun
 from .errors import HaltTimeoutError, TreeStateError
+from .observers.stream import ChangeStream
 from .status import NodeStatus
+from .tree_run import TreeRun
 
 if TYPE_CHECKING:
     from .blackboard import Blackboard
@@ -62,6 +65,16 @@ def _late_tasks_error(late: list[ActionRun], halt_timeout: float) -> HaltTimeout
     )
 
 
+class _HaltRequest:
+    """A halt_tree() from another task, answered by the driving task."""
+
+    __slots__ = ("done", "error")
+
+    def __init__(self) -> None:
+        self.done = anyio.Event()
+        self.error: Exception | None = None
+
+
 class _Mode(enum.Enum):
     EXACTLY_ONCE = 0
     ONCE = 1
@@ -91,6 +104,14 @@ class Tree:
         self.subtrees = subtrees
         self._context = context
         self._group_cm: anyio.abc.TaskGroup | None = None
+        #: The thread whose event loop opened the scope: a tree runs on one loop.
+        self._thread: int | None = None
+        #: The task ticking the tree now (run(), tick_*()): one at a time.
+        self._driver: object | None = None
+        #: halt_tree() calls from other tasks, waiting for the driving task to halt.
+        self._halt_requests: list[_HaltRequest] = []
+        self._status = IDLE
+        self._last_result: NodeStatus | None = None
         context.uses_runner = any(
             getattr(type(node), "_needs_runner", False) for info in subtrees for node in info.nodes
         ) or getattr(type(root), "_needs_runner", False)
@@ -102,6 +123,7 @@ class Tree:
         group = anyio.create_task_group()
         await group.__aenter__()
         self._group_cm = group
+        self._thread = threading.get_ident()
         self._context.open(group, _running_asyncio_loop())
         return self
 
@@ -134,6 +156,7 @@ class Tree:
             group.cancel_scope.cancel()  # the timer task
             context.close()
             self._group_cm = None
+            self._thread = None
             if exc is not None and not isinstance(exc, anyio.get_cancelled_exc_class()):
                 # Our tasks never raise, so the group has nothing to add: let the user's
                 # exception leave `async with tree:` as it is, not inside an ExceptionGroup.
@@ -160,6 +183,35 @@ class Tree:
                 f"{what}() must be called inside the tree's scope: `async with tree: "
                 f"await tree.{what}()` (tick_while_running() and run() open it themselves)"
             )
+        if self._thread != threading.get_ident():
+            raise TreeStateError(
+                f"{what}() called from another thread than the one whose event loop opened "
+                "the tree's scope: a tree runs on one event loop"
+            )
+
+    @property
+    def status(self) -> NodeStatus:
+        """What the root returned at the last tick (kept after the root resets to IDLE);
+        IDLE before the first tick and after a halt."""
+        return self._status
+
+    @property
+    def last_result(self) -> NodeStatus | None:
+        """The status that ended the last run (SUCCESS, FAILURE or SKIPPED), or None."""
+        return self._last_result
+
+    async def start(self, task_group: anyio.abc.TaskGroup, sleep: float | None = None) -> TreeRun:
+        """Run the tree (``run(sleep)``) as a task of ``task_group``; return its handle once
+        it has started. See ``TreeRun``: ``await handle.wait()``, ``handle.cancel()``."""
+        handle = TreeRun(self)
+        result: TreeRun = await task_group.start(handle._run, sleep)
+        return result
+
+    def changes(self, max_buffer: int = 10_000) -> ChangeStream:
+        """The status changes of every node from now on, as an async stream (bounded: the
+        oldest changes a slow reader has not read are dropped and counted; see
+        ``ChangeStream``)."""
+        return ChangeStream(self, max_buffer)
 
     # -- ticking ------------------------------------------------------------------------------
     async def tick_exactly_once(self) -> NodeStatus:
@@ -199,6 +251,22 @@ class Tree:
         return await self.tick_while_running(sleep)
 
     async def _tick_root(self, mode: _Mode, sleep: float | None) -> NodeStatus:
+        if sleep is not None and math.isnan(sleep):
+            raise ValueError("sleep must be a number of seconds or None (got nan)")
+        if self._driver is not None:
+            raise TreeStateError(
+                "this tree is already being ticked (run(), tick_*()) by another task, or by "
+                "an action of its own awaiting it, which would deadlock: a tree is driven by "
+                "one task at a time; to stop a running tree, halt_tree() or cancel its task"
+            )
+        self._driver = anyio.get_current_task().id
+        try:
+            return await self._drive(mode, sleep)
+        finally:
+            self._driver = None
+            self._answer_halt_requests(None)
+
+    async def _drive(self, mode: _Mode, sleep: float | None) -> NodeStatus:
         context = self._context
         root = self.root_node
         in_runner = context.uses_runner
@@ -209,6 +277,8 @@ class Tree:
             context.raise_background_error()
             while True:
                 status = await self._tick_in_runner() if in_runner else self._tick_now()
+                if self._halt_requests:
+                    return await self._halt_on_request()
                 if mode is not _Mode.EXACTLY_ONCE:
                     reticks = 0
                     while status is RUNNING and context.wake_flag and reticks < MAX_RETICKS:
@@ -217,8 +287,14 @@ class Tree:
                         if reticks % _RETICKS_PER_CHECKPOINT == 0:
                             await anyio.lowlevel.checkpoint()
                         status = await self._tick_in_runner() if in_runner else self._tick_now()
+                        if self._halt_requests:
+                            return await self._halt_on_request()
+                self._status = status
                 if status is SUCCESS or status is FAILURE:
                     root.reset_status()
+                    self._last_result = status
+                elif status is NodeStatus.SKIPPED:
+                    self._last_result = status
                 if status is IDLE:
                     continue
                 context.raise_background_error()
@@ -238,6 +314,8 @@ class Tree:
                 # A wake-up and the caller's cancellation can come in the same loop step;
                 # the cancellation wins: no new tick (which could start a new action) after it.
                 await anyio.lowlevel.checkpoint_if_cancelled()
+                if self._halt_requests:
+                    return await self._halt_on_request()
                 if context.unsettled:
                     await context.settle()
         except BaseException:
@@ -267,16 +345,51 @@ class Tree:
     async def halt_tree(self) -> None:
         """Halt every RUNNING node (awaiting their tasks' cleanup), reset the tree to IDLE.
 
+        From another task while one runs the tree (``run()``, ``tick_*()``): the running task
+        halts the tree at its next step (after the tick in progress) and returns IDLE; this
+        call returns once the halt is done, raising its error if it had one.
+
         Differs from BT.CPP: ``_onHalted`` runs once, only on nodes that were RUNNING.
         """
         self._require_scope("halt_tree")
         context = self._context
+        if self._driver is not None:
+            if self._driver == anyio.get_current_task().id:
+                raise TreeStateError(
+                    "halt_tree() called from inside the tree's own tick (an action awaiting "
+                    "it would deadlock): return from the action instead"
+                )
+            request = _HaltRequest()
+            self._halt_requests.append(request)
+            context.emit_wake_up()
+            await request.done.wait()
+            if request.error is not None:
+                raise request.error
+            return
         with anyio.CancelScope(shield=True):
             await self._halt_everything()
         held = context.held_cancel
         if held is not None:
             context.held_cancel = None
             raise held
+
+    async def _halt_on_request(self) -> NodeStatus:
+        """In the driving task: halt_tree() was called from another task."""
+        error: Exception | None = None
+        try:
+            with anyio.CancelScope(shield=True):
+                await self._halt_everything()
+        except Exception as exc:
+            error = exc
+        self._status = IDLE
+        self._answer_halt_requests(error)
+        return IDLE
+
+    def _answer_halt_requests(self, error: Exception | None) -> None:
+        requests, self._halt_requests = self._halt_requests, []
+        for request in requests:
+            request.error = error
+            request.done.set()
 
     async def _halt_everything(self, *, suppress: bool = False) -> None:
         context = self._context
@@ -316,6 +429,8 @@ class Tree:
             root.reset_status()
         finally:
             context.release_halts()
+            if self._status is RUNNING:  # a halted run; a finished one keeps its status
+                self._status = IDLE
 
     # -- accessors ----------------------------------------------------------------------------
     def root_blackboard(self) -> Blackboard:
@@ -346,7 +461,7 @@ class Tree:
 
     @halt_timeout.setter
     def halt_timeout(self, seconds: float) -> None:
-        self._context.halt_timeout = seconds
+        self._context.halt_timeout = check_halt_timeout(seconds)
 
     def __repr__(self) -> str:
         return f"<Tree {self.subtrees[0].tree_id!r} root={self.root_node!r}>"

@@ -353,7 +353,8 @@ class TreeNode:
                 self._notify(prev, IDLE)
 
     def _notify(self, prev: NodeStatus, status: NodeStatus) -> None:
-        timestamp = time.time()
+        context = self._context
+        timestamp = context.observer_time() if context is not None else time.time()
         for callback in tuple(self._observers):
             callback(timestamp, self, prev, status)
 

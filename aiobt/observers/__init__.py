@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-__all__ = ("StatusChangeLogger", "StdCoutLogger")
+__all__ = ("ChangeStream", "LoggingObserver", "StatusChange", "StatusChangeLogger", "StdCoutLogger")
 
 from .base import StatusChangeLogger
 from .console import StdCoutLogger
+from .log_observer import LoggingObserver
+from .stream import ChangeStream, StatusChange
