@@ -2,7 +2,8 @@
 
 Layers, bottom up: ``status`` and ``errors``; ``blackboard``, ``convert`` and ``script``;
 ``ports`` and ``nodes`` (the synchronous tick); ``tree`` (the async shell: scope, tick loops,
-halting); ``xml`` (reader and builder); ``factory``; ``observers``; ``testing``.
+halting); ``xml`` (reader, builder, writer); ``factory``; ``observers`` and ``loggers``;
+``json_export``; ``testing``.
 """
 
 from __future__ import annotations
@@ -13,8 +14,11 @@ from .errors import BehaviorTreeError as BehaviorTreeError
 from .errors import BlackboardError as BlackboardError
 from .errors import ExecutionError as ExecutionError
 from .errors import HaltTimeoutError as HaltTimeoutError
+from .errors import JSONConversionError as JSONConversionError
+from .errors import LoggerError as LoggerError
 from .errors import LogicError as LogicError
 from .errors import NodeExecutionError as NodeExecutionError
+from .errors import NodeLookupError as NodeLookupError
 from .errors import PortError as PortError
 from .errors import RegistrationError as RegistrationError
 from .errors import ScriptError as ScriptError
@@ -32,8 +36,11 @@ from .nodes.leaf import ConditionNode as ConditionNode
 from .nodes.leaf import SyncActionNode as SyncActionNode
 from .nodes.tree_node import NodeConfig as NodeConfig
 from .nodes.tree_node import TreeNode as TreeNode
+from .observers import BatchLogger as BatchLogger
+from .observers import NodeStatistics as NodeStatistics
 from .observers import StatusChangeLogger as StatusChangeLogger
 from .observers import StdCoutLogger as StdCoutLogger
+from .observers import TreeObserver as TreeObserver
 from .ports import PortDirection as PortDirection
 from .ports import PortInfo as PortInfo
 from .ports import bidirectional_port as bidirectional_port
@@ -42,11 +49,14 @@ from .ports import output_port as output_port
 from .status import NodeStatus as NodeStatus
 from .status import NodeType as NodeType
 from .tree import Tree as Tree
+from .xml.writer import write_tree_nodes_model_xml as write_tree_nodes_model_xml
+from .xml.writer import write_tree_to_xml as write_tree_to_xml
 
 __version__ = "0.1.0"
 
 __all__ = (
     "ActionNodeBase",
+    "BatchLogger",
     "BehaviorTreeError",
     "BehaviorTreeFactory",
     "Blackboard",
@@ -58,9 +68,13 @@ __all__ = (
     "Entry",
     "ExecutionError",
     "HaltTimeoutError",
+    "JSONConversionError",
+    "LoggerError",
     "LogicError",
     "NodeConfig",
     "NodeExecutionError",
+    "NodeLookupError",
+    "NodeStatistics",
     "NodeStatus",
     "NodeType",
     "PortDirection",
@@ -75,10 +89,13 @@ __all__ = (
     "SyncActionNode",
     "Tree",
     "TreeNode",
+    "TreeObserver",
     "TreeStateError",
     "UnknownNodeError",
     "XMLError",
     "bidirectional_port",
     "input_port",
     "output_port",
+    "write_tree_nodes_model_xml",
+    "write_tree_to_xml",
 )

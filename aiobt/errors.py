@@ -5,6 +5,10 @@ registration is wrong and is raised when the tree is loaded or created; an ``Exe
 happened while ticking::
 
     BehaviorTreeError                 everything aiobt raises on purpose
+    ├── LoggerError                   a logger cannot use its file (extension, I/O, a corrupt log)
+    ├── JSONConversionError           (also a ValueError) a value has no JSON form, or a JSON
+    │                                 value no Python one (unknown ``__type``)
+    ├── NodeLookupError               (also a KeyError) no node with that path or uid
     ├── LogicError                    the tree or a registration is wrong (load / creation time)
     │   ├── XMLError                  file, line, column: malformed XML, bad <include>, limits
     │   ├── UnknownNodeError          an unregistered ID, with the closest registered IDs
@@ -26,8 +30,11 @@ __all__ = (
     "BlackboardError",
     "ExecutionError",
     "HaltTimeoutError",
+    "JSONConversionError",
     "LogicError",
+    "LoggerError",
     "NodeExecutionError",
+    "NodeLookupError",
     "PortError",
     "RegistrationError",
     "ScriptError",
@@ -42,6 +49,34 @@ from collections.abc import Sequence
 
 class BehaviorTreeError(Exception):
     """Base class of every exception aiobt raises on purpose."""
+
+
+class LoggerError(BehaviorTreeError):
+    """A logger cannot use its file: wrong extension, an I/O error, a corrupt or truncated log.
+
+    The message names the file.
+    """
+
+
+class JSONConversionError(BehaviorTreeError, ValueError):
+    """A blackboard value cannot be converted to JSON or back (``aiobt.json_export``).
+
+    Also a ``ValueError``.
+    """
+
+
+class NodeLookupError(BehaviorTreeError, KeyError):
+    """No node of the tree has the path or uid asked for. Also a ``KeyError``."""
+
+    def __init__(self, message: str) -> None:
+        self.message = message
+        super().__init__(message)
+
+    def __str__(self) -> str:  # KeyError would print the repr of the message
+        return self.message
+
+    def __reduce__(self) -> tuple[object, ...]:
+        return (type(self), (self.message,))
 
 
 class LogicError(BehaviorTreeError):

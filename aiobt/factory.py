@@ -248,12 +248,24 @@ class BehaviorTreeFactory:
     def registration(self, registration_id: str) -> NodeRegistration | None:
         return self._registrations.get(registration_id)
 
+    def registrations(self) -> dict[str, NodeRegistration]:
+        """A copy of every registration by ID, built-ins included."""
+        return dict(self._registrations)
+
     @property
     def manifests(self) -> Mapping[str, NodeManifest]:
         return {k: r.manifest for k, r in self._registrations.items()}
 
     def registered_ids(self) -> list[str]:
         return list(self._registrations)
+
+    def write_tree_nodes_model_xml(self, include_builtin: bool = False) -> str:
+        """The ``<TreeNodesModel>`` of the registered node types, sorted by ID, as BT.CPP's
+        ``writeTreeNodesModelXML`` writes it: the palette Groot2 imports. The built-in
+        nodes only with ``include_builtin``."""
+        from .xml.writer import write_tree_nodes_model_xml
+
+        return write_tree_nodes_model_xml(self, include_builtin)
 
     # -- scripting enums ----------------------------------------------------------------------
     def register_scripting_enum(self, name: str, value: int) -> None:

@@ -73,13 +73,19 @@ class PortDirection(Enum):
 
 @dataclass(frozen=True, slots=True)
 class PortInfo:
-    """A declared port: its name, direction, Python type (``None`` = any), default, description."""
+    """A declared port: its name, direction, Python type (``None`` = any), default, description.
+
+    ``type_name`` is the C++ type name written in the node models (``writeTreeNodesModelXML``,
+    Groot2's palette) when the Python type does not say it, e.g. ``"unsigned int"``; ``None``
+    derives it from ``type`` (see ``aiobt.xml.writer.cpp_type_name``).
+    """
 
     name: str
     direction: PortDirection
     type: Any = None
     default: object = NO_DEFAULT
     description: str = ""
+    type_name: str | None = None
 
     @property
     def has_default(self) -> bool:
@@ -110,7 +116,12 @@ def validate_port_name(name: str) -> None:
 
 
 def _make(
-    direction: PortDirection, name: str, type_: Any, default: object, description: str
+    direction: PortDirection,
+    name: str,
+    type_: Any,
+    default: object,
+    description: str,
+    type_name: str | None,
 ) -> PortInfo:
     validate_port_name(name)
     if (
@@ -122,29 +133,44 @@ def _make(
             f"output port {name!r}: the default can only refer to a blackboard entry, "
             f"i.e. use the syntax '{{key}}' (got {default!r})"
         )
-    return PortInfo(name, direction, type_, default, description)
+    return PortInfo(name, direction, type_, default, description, type_name)
 
 
 def input_port(
-    name: str, type: Any = None, default: object = NO_DEFAULT, description: str = ""
+    name: str,
+    type: Any = None,
+    default: object = NO_DEFAULT,
+    description: str = "",
+    *,
+    type_name: str | None = None,
 ) -> PortInfo:
     """Declare an input port. ``default`` may be a value, a string to convert, ``"{key}"``
     or ``"{=}"`` (the entry named like the port)."""
-    return _make(PortDirection.INPUT, name, type, default, description)
+    return _make(PortDirection.INPUT, name, type, default, description, type_name)
 
 
 def output_port(
-    name: str, type: Any = None, default: object = NO_DEFAULT, description: str = ""
+    name: str,
+    type: Any = None,
+    default: object = NO_DEFAULT,
+    description: str = "",
+    *,
+    type_name: str | None = None,
 ) -> PortInfo:
     """Declare an output port; its default, if any, must be ``"{key}"`` or ``"{=}"``."""
-    return _make(PortDirection.OUTPUT, name, type, default, description)
+    return _make(PortDirection.OUTPUT, name, type, default, description, type_name)
 
 
 def bidirectional_port(
-    name: str, type: Any = None, default: object = NO_DEFAULT, description: str = ""
+    name: str,
+    type: Any = None,
+    default: object = NO_DEFAULT,
+    description: str = "",
+    *,
+    type_name: str | None = None,
 ) -> PortInfo:
     """Declare a port that is read and written."""
-    return _make(PortDirection.INOUT, name, type, default, description)
+    return _make(PortDirection.INOUT, name, type, default, description, type_name)
 
 
 def is_blackboard_pointer(text: str) -> bool:

@@ -19,7 +19,7 @@ class NodeStatus(IntEnum):
     #: Finished unsuccessfully.
     FAILURE = 3
     #: "I was not executed" (a pre-condition skipped the node). Returned to the parent but
-    #: never stored as the node's own status, so observers never see it.
+    #: never stored as the node's own status; observers see ``IDLE -> SKIPPED -> IDLE``.
     SKIPPED = 4
 
     def __str__(self) -> str:

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 __all__ = ("Conditions", "NodeConfig", "TreeNode")
 
-import time
 from collections.abc import Callable, Iterator, Mapping
+from time import time as _time
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..blackboard import EMPTY
@@ -75,6 +75,7 @@ class NodeConfig:
 
     __slots__ = (
         "blackboard",
+        "conditions",
         "enums",
         "input_ports",
         "other_attributes",
@@ -93,6 +94,7 @@ class NodeConfig:
         path: str = "",
         uid: int = 0,
         other_attributes: Mapping[str, str] | None = None,
+        conditions: Mapping[str, str] | None = None,
     ) -> None:
         self.blackboard = blackboard
         #: port name -> the text given in the XML, or the default's text.
@@ -102,6 +104,8 @@ class NodeConfig:
         self.path = path
         self.uid = uid
         self.other_attributes: dict[str, str] = dict(other_attributes or {})
+        #: The pre- and post-condition scripts as written: attribute (``_skipIf``) -> code.
+        self.conditions: dict[str, str] = dict(conditions or {})
 
 
 _NO_OBSERVERS: list[StatusCallback] = []
@@ -196,8 +200,7 @@ class TreeNode:
         prev = self.status
         if result is not prev or result is IDLE:
             if result is SKIPPED:
-                if self._idle_when_skipped and prev is not IDLE:
-                    self.reset_status()
+                self._notify_skipped()
             elif result is IDLE:
                 self.set_status(result)  # raises the LogicError, even when already IDLE
             else:
@@ -235,14 +238,24 @@ class TreeNode:
             if conditions.post is not None:
                 self._run_script(conditions.post)
         if result is SKIPPED:
-            if self._idle_when_skipped and self.status is not IDLE:
-                self.reset_status()
+            self._notify_skipped()
         elif result is not self.status or result is IDLE:
             self.set_status(result)
         if result is RUNNING and self._forwards_quiet:
             child = self._quiet_source()
             self._quiet = conditions.while_ is None and child is not None and child._quiet
         return result
+
+    def _notify_skipped(self) -> None:
+        """The node returned SKIPPED: it is IDLE after the tick (controls and decorators go
+        back to it), and SKIPPED is never stored. Observers see ``IDLE -> SKIPPED -> IDLE``
+        (BT.CPP notifies nothing, see docs/differences.md); a leaf that stays RUNNING
+        notifies nothing."""
+        if self._idle_when_skipped and self.status is not IDLE:
+            self.reset_status()
+        if self._observers and self.status is IDLE:
+            self._notify(IDLE, SKIPPED)
+            self._notify(SKIPPED, IDLE)
 
     def _check_pre_conditions(self, conditions: Conditions) -> NodeStatus | None:
         status = self.status
@@ -317,8 +330,13 @@ class TreeNode:
                 self._notify(prev, IDLE)
 
     def _notify(self, prev: NodeStatus, status: NodeStatus) -> None:
-        timestamp = time.time()
-        for callback in tuple(self._observers):
+        observers = self._observers
+        if len(observers) == 1:  # the common case (one StatusChangeLogger, or the batch buffer)
+            observers[0](_time(), self, prev, status)
+            return
+        timestamp = _time()
+        # A copy: a callback may close its logger, which removes it from the list.
+        for callback in tuple(observers):
             callback(timestamp, self, prev, status)
 
     def _wake(self) -> None:

@@ -14,19 +14,28 @@ if TYPE_CHECKING:
     from ..nodes.tree_node import TreeNode
     from ..tree import Tree
 
+IDLE = NodeStatus.IDLE
+SKIPPED = NodeStatus.SKIPPED
+
 
 class StatusChangeLogger:
     """Subscribe to every node of ``tree``; override ``callback``.
 
     ``callback(timestamp, node, prev_status, status)`` is called synchronously on each actual
-    change, including changes back to IDLE (``transition_to_idle``, True by default). SKIPPED
-    never appears: it is never stored. ``enabled = False`` pauses it; ``close()`` (or leaving
-    ``with logger:``) unsubscribes.
+    change, including changes back to IDLE (``transition_to_idle``, True by default).
+    A node that returns SKIPPED is notified as ``IDLE -> SKIPPED -> IDLE``; this logger shows
+    those two changes only with ``show_skipped = True`` (False by default: BT.CPP's loggers
+    never see SKIPPED, and the conformance traces are BT.CPP's). ``enabled = False`` pauses
+    it; ``close()`` (or leaving ``with logger:``) unsubscribes.
+
+    The loggers of ``aiobt.loggers`` and ``TreeObserver`` are ``BatchLogger`` s instead: they
+    show SKIPPED, and take the changes in batches, which costs the tick less.
     """
 
     def __init__(self, tree: Tree) -> None:
         self.enabled = True
         self.transition_to_idle = True
+        self.show_skipped = False
         self._observers = tree._context.observers
         self._observers.append(self._on_change)
         self._closed = False
@@ -34,8 +43,13 @@ class StatusChangeLogger:
     def _on_change(
         self, timestamp: float, node: TreeNode, prev: NodeStatus, status: NodeStatus
     ) -> None:
-        if self.enabled and (self.transition_to_idle or status is not NodeStatus.IDLE):
-            self.callback(timestamp, node, prev, status)
+        if not self.enabled:
+            return
+        if (status is SKIPPED or prev is SKIPPED) and not self.show_skipped:
+            return
+        if status is IDLE and not self.transition_to_idle:
+            return
+        self.callback(timestamp, node, prev, status)
 
     def callback(
         self, timestamp: float, node: TreeNode, prev_status: NodeStatus, status: NodeStatus

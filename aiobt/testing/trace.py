@@ -2,7 +2,7 @@
 
 The format is the one of the shared conformance cases (BT.CPP's ``StdCoutLogger`` without
 the padding): the node's name, a space, the previous and the new status joined by ``->``.
-IDLE is included, SKIPPED never appears (it is never stored)::
+IDLE is included; SKIPPED only with ``skipped=True`` (BT.CPP notifies none)::
 
     recorder = TransitionRecorder(tree)
     async with tree:
@@ -87,13 +87,21 @@ class TransitionRecorder(StatusChangeLogger):
         tree: the tree to observe.
         use_path: label nodes by their unique ``full_path`` instead of their name.
         transition_to_idle: record the changes back to IDLE (the conformance format does).
+        skipped: record a skipped node's ``IDLE->SKIPPED`` and ``SKIPPED->IDLE`` (BT.CPP
+            notifies nothing, so the conformance format has neither).
     """
 
     def __init__(
-        self, tree: Tree, *, use_path: bool = False, transition_to_idle: bool = True
+        self,
+        tree: Tree,
+        *,
+        use_path: bool = False,
+        transition_to_idle: bool = True,
+        skipped: bool = False,
     ) -> None:
         super().__init__(tree)
         self.transition_to_idle = transition_to_idle
+        self.show_skipped = skipped
         self.use_path = use_path
         self.lines: list[str] = []
         self.steps: list[list[str]] = []

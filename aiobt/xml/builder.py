@@ -8,12 +8,19 @@ iterative, so a 5,000-deep chain of decorators builds without a RecursionError.
 
 from __future__ import annotations
 
-__all__ = ("CONDITION_ATTRIBUTES", "MAX_TREE_DEPTH", "build_tree", "check_document")
+__all__ = (
+    "CONDITION_ATTRIBUTES",
+    "MAX_TREE_DEPTH",
+    "build_tree",
+    "check_document",
+    "registrations_of",
+)
 
 import difflib
 import itertools
 import re
 import sys
+import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Final
@@ -65,6 +72,18 @@ _TRUE_WORDS: Final = {
     "FALSE": False,
     "0": False,
 }
+
+
+#: The factory's registrations when each tree was created (BT.CPP ``Tree::manifests``), kept
+#: beside the tree: the node models written with it (``write_tree_to_xml``).
+_REGISTRATIONS: weakref.WeakKeyDictionary[Tree, Mapping[str, NodeRegistration]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def registrations_of(tree: Tree) -> Mapping[str, NodeRegistration]:
+    """The registrations of the factory that created ``tree``, as they were then."""
+    return _REGISTRATIONS.get(tree, {})
 
 
 def _where(element: NodeElement) -> str:
@@ -176,7 +195,9 @@ class _Builder:
         assert root is not None
         _ensure_recursion_limit(deepest)
         self._watch_blackboards()
-        return Tree(root, self.context, self.subtrees)
+        tree = Tree(root, self.context, self.subtrees)
+        _REGISTRATIONS[tree] = self.factory.registrations()
+        return tree
 
     def _watch_blackboards(self) -> None:
         """Writes to the tree's blackboards from outside a tick wake the tree."""
@@ -224,6 +245,7 @@ class _Builder:
         inputs: dict[str, str] = {}
         outputs: dict[str, str] = {}
         others: dict[str, str] = {}
+        scripts: dict[str, str] = {}
         literals: dict[str, object] = {}
         for attribute, value in element.attributes:
             if attribute == "name":
@@ -231,6 +253,7 @@ class _Builder:
             slot = CONDITION_ATTRIBUTES.get(attribute)
             if slot is not None:
                 setattr(conditions, slot, self._script(element, attribute, value))
+                scripts[attribute] = value
                 continue
             if not is_valid_port_name(attribute):
                 others[attribute] = value
@@ -261,6 +284,7 @@ class _Builder:
             path=path,
             uid=uid,
             other_attributes=others,
+            conditions=scripts,
         )
         node = self._construct(element, registration, name, config)
         for port, literal in literals.items():
@@ -367,7 +391,12 @@ class _Builder:
         definition = self._definition(subtree_id, element)
         uid = next(self.uids)
         written = element.name
+        # The instance's path (its nodes' prefix) and the SubTree node's own full path differ
+        # when the name is the ID: <SubTree ID="A" name="A"/> is the instance "A" but the
+        # node "A::<uid>", as for any node named like its ID (BT.CPP xml_parsing.cpp).
         path = frame.prefix + (written if written is not None else f"{subtree_id}::{uid}")
+        name = written if written is not None else subtree_id
+        node_path = frame.prefix + name + (f"::{uid}" if name == subtree_id else "")
         if path in self.subtree_paths:
             raise element.error(
                 f"Duplicate SubTree path detected: '{path}'. Give each SubTree instance under "
@@ -377,21 +406,24 @@ class _Builder:
         parent_bb = frame.info.blackboard
         child_bb = Blackboard.create(parent_bb)
         conditions = Conditions()
+        scripts: dict[str, str] = {}
         autoremap = False
-        given: set[str] = set()
+        #: The port attributes as written: BT.CPP keeps them as the node's input ports.
+        given: dict[str, str] = {}
         for attribute, value in element.attributes:
             if attribute == "name":
                 continue
             slot = CONDITION_ATTRIBUTES.get(attribute)
             if slot is not None:
                 setattr(conditions, slot, self._script(element, attribute, value))
+                scripts[attribute] = value
             elif attribute == _AUTOREMAP:
                 flag = _TRUE_WORDS.get(value.strip())
                 if flag is None:
                     raise element.error(f'_autoremap="{value}" is not a boolean')
                 autoremap = flag
             elif is_valid_port_name(attribute):
-                given.add(attribute)
+                given[attribute] = value
                 self._remap(child_bb, attribute, value)
         for port in self._subtree_ports(subtree_id).values():
             if port.name in given:
@@ -405,8 +437,14 @@ class _Builder:
                     f"mandatory port called [{port.name}], but you are not remapping it"
                 )
         child_bb.enable_autoremap(autoremap)
-        name = written if written is not None else subtree_id
-        config = NodeConfig(parent_bb, enums=self.enums, path=path, uid=uid)
+        config = NodeConfig(
+            parent_bb,
+            input_ports=given,
+            enums=self.enums,
+            path=node_path,
+            uid=uid,
+            conditions=scripts,
+        )
         node = SubTreeNode(name, config, subtree_id)
         self._install(node, "SubTree", conditions)
         info = SubtreeInfo(subtree_id, path, child_bb)

@@ -50,9 +50,7 @@ class SleepNode(StatefulActionNode):
     on the event loop, not a thread per node; 10,000 sleeping nodes cost 10,000 heap entries.
     """
 
-    ports: ClassVar[PortsList] = (
-        input_port(MSEC, int, description="Milliseconds to stay RUNNING"),
-    )
+    ports: ClassVar[PortsList] = (input_port(MSEC, int, type_name="unsigned int"),)
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)

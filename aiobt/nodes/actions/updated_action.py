@@ -48,7 +48,9 @@ class EntryUpdatedAction(SyncActionNode):
     key ``"="``).
     """
 
-    ports: ClassVar[PortsList] = (input_port(ENTRY, description="Entry to check"),)
+    ports: ClassVar[PortsList] = (
+        input_port(ENTRY, description="Entry to check", type_name="BT::Any"),
+    )
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)

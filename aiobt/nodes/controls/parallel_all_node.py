@@ -63,8 +63,10 @@ class ParallelAllNode(ControlNode):
             MAX_FAILURES,
             int,
             1,
-            "ParallelAll returns FAILURE when at least this many children failed "
-            "(negative: counted from the number of children, -1 = all of them)",
+            # BT.CPP's description, shown in Groot2's palette; the class docstring
+            # says exactly when it fails.
+            "If the number of children returning FAILURE exceeds this value, ParallelAll "
+            "returns FAILURE",
         ),
     )
 

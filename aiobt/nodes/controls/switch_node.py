@@ -139,11 +139,9 @@ class SwitchNode(ControlNode):
         super().__init_subclass__(**kwargs)
         cls.case_keys = tuple(f"case_{i}" for i in range(1, cls.num_cases + 1))
         cls.ports = (
-            input_port(VARIABLE, str, description="the value compared with the cases"),
-            *(
-                input_port(key, str, description=f"the value that selects child {i}")
-                for i, key in enumerate(cls.case_keys, start=1)
-            ),
+            # Without descriptions, as BT.CPP declares them (its node models show none).
+            input_port(VARIABLE, str),
+            *(input_port(key, str) for key in cls.case_keys),
         )
 
     def __init__(self, name: str, config: NodeConfig) -> None:

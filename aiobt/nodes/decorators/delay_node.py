@@ -61,7 +61,12 @@ class DelayNode(DecoratorNode):
     """
 
     ports: ClassVar[PortsList] = (
-        input_port(DELAY_MSEC, int, description="Tick the child after a few milliseconds"),
+        input_port(
+            DELAY_MSEC,
+            int,
+            description="Tick the child after a few milliseconds",
+            type_name="unsigned int",
+        ),
     )
 
     def __init__(self, name: str, config: NodeConfig) -> None:

@@ -84,7 +84,7 @@ class LoopNode(DecoratorNode):
     @classmethod
     def provided_ports(cls) -> PortsList:
         return (
-            bidirectional_port(QUEUE, description="the values to loop over"),
+            bidirectional_port(QUEUE),
             # Untyped on purpose, like Precondition's `else`: BT.CPP gives enum-typed
             # ports no string converter, so a bad literal only fails when it is read.
             input_port(
@@ -92,6 +92,7 @@ class LoopNode(DecoratorNode):
                 None,
                 SUCCESS,
                 "Status to return if queue is empty: SUCCESS, FAILURE, SKIPPED",
+                type_name="BT::NodeStatus",
             ),
             output_port(VALUE, cls.element_type),
         )

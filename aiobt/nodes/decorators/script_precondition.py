@@ -71,8 +71,10 @@ class PreconditionNode(DecoratorNode):
     # converter, so a bad literal such as else="MAYBE" fails when the node is ticked, not
     # when the tree is loaded. The text is converted to a NodeStatus here, in _read_else().
     ports: ClassVar[PortsList] = (
-        input_port(IF, str, description="The condition script"),
-        input_port(ELSE, None, FAILURE, "Return status if condition is false"),
+        input_port(IF, str),
+        input_port(
+            ELSE, None, FAILURE, "Return status if condition is false", type_name="BT::NodeStatus"
+        ),
     )
 
     def __init__(self, name: str, config: NodeConfig) -> None:

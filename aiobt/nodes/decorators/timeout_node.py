@@ -73,6 +73,7 @@ class TimeoutNode(DecoratorNode):
             MSEC,
             int,
             description="After a certain amount of time, halt() the child if it is still running.",
+            type_name="unsigned int",
         ),
     )
 

@@ -52,7 +52,9 @@ class EntryUpdatedDecorator(DecoratorNode):
     #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
     _forwards_quiet: ClassVar[bool] = True
 
-    ports: ClassVar[PortsList] = (input_port(ENTRY, description="Entry to check"),)
+    ports: ClassVar[PortsList] = (
+        input_port(ENTRY, description="Entry to check", type_name="BT::Any"),
+    )
     #: What a tick returns when the entry was not updated.
     if_not_updated: ClassVar[NodeStatus] = SKIPPED
 

@@ -1,0 +1,222 @@
+"""A tree's run as a Chrome/Perfetto trace (the Trace Event Format's JSON array), for those who
+would rather look than read: open the file in https://ui.perfetto.dev or ``chrome://tracing``.
+
+Each node is a row (a "thread" named by its full path, in uid order, so the rows follow the
+tree); each RUNNING period is a slice from the change to RUNNING to the change that ends it,
+named by the node, its category the node type (``Action``, ``Control``...), its ``status``
+argument the result (``SUCCESS``, ``FAILURE``, or ``IDLE`` when it was halted; ``RUNNING``
+when the trace ended first). A node that completes in the tick that starts it, or is
+skipped, is an instant event. Times are microseconds since the trace started (BT.CPP's
+MinitraceLogger writes the same kind of file).
+
+Live, with ``ChromeTraceLogger(tree, "run.json")``; or from a ``.btlog`` afterwards, with
+``write_chrome_trace_from_btlog`` (``python -m aiobt.loggers run.btlog --chrome run.json``).
+"""
+
+from __future__ import annotations
+
+__all__ = ("ChromeTraceBuilder", "ChromeTraceLogger", "write_chrome_trace_from_btlog")
+
+import json
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Final, TextIO
+
+from ..errors import LoggerError
+from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
+from ..status import NodeStatus
+from .node_table import LoggedNode, tree_nodes
+
+if TYPE_CHECKING:
+    from ..tree import Tree
+    from .btlog import BtLog
+
+IDLE = NodeStatus.IDLE
+RUNNING = NodeStatus.RUNNING
+SKIPPED = NodeStatus.SKIPPED
+
+_PID: Final = 1
+_STATUS_NAMES: Final = tuple(status.name for status in NodeStatus)
+
+
+def _json(value: object) -> str:
+    return json.dumps(value, separators=(",", ":"), ensure_ascii=False)
+
+
+class _NodeText:
+    """The JSON fragments of one node's events, formatted once."""
+
+    __slots__ = ("instant", "skipped", "slice")
+
+    def __init__(self, node: LoggedNode) -> None:
+        common = f'"pid":{_PID},"tid":{node.uid},"cat":{_json(node.kind or "Node")}'
+        path = _json(node.path)
+        self.slice = f'{common},"name":{_json(node.name)},"args":{{"path":{path},"status":'
+        self.instant = f'"ph":"i","s":"t",{self.slice}'
+        self.skipped = (
+            f'"ph":"i","s":"t",{common},"name":{_json(node.name + " (skipped)")},'
+            f'"args":{{"path":{path},"status":'
+        )
+
+
+class ChromeTraceBuilder:
+    """Turns status changes into trace events, as JSON texts (see the module docstring).
+
+    Args:
+        nodes: the tree's nodes by uid.
+        process_name: the name of the trace's one process (the tree).
+    """
+
+    def __init__(self, nodes: Mapping[int, LoggedNode], process_name: str) -> None:
+        self._nodes = dict(nodes)
+        self._process_name = process_name
+        self._texts = {uid: _NodeText(node) for uid, node in self._nodes.items()}
+        self._status: dict[int, NodeStatus] = {}
+        self._started: dict[int, int] = {}
+
+    def metadata(self) -> list[str]:
+        """The events that name the process and the rows, and sort the rows by uid."""
+        name = _json({"name": self._process_name})
+        events = [f'{{"ph":"M","pid":{_PID},"name":"process_name","args":{name}}}']
+        for uid, node in sorted(self._nodes.items()):
+            head = f'{{"ph":"M","pid":{_PID},"tid":{uid}'
+            events.append(f'{head},"name":"thread_name","args":{{"name":{_json(node.path)}}}}}')
+            events.append(f'{head},"name":"thread_sort_index","args":{{"sort_index":{uid}}}}}')
+        return events
+
+    def _text(self, uid: int) -> _NodeText:
+        text = self._texts.get(uid)
+        if text is None:
+            text = self._texts[uid] = _NodeText(LoggedNode(uid, f"uid {uid}", f"uid {uid}", "", ""))
+        return text
+
+    def add(self, time_us: int, uid: int, status: NodeStatus) -> str | None:
+        """The event one change makes (``time_us`` since the trace's start), if any."""
+        prev = self._status.get(uid, IDLE)
+        self._status[uid] = status
+        if status is RUNNING:
+            self._started[uid] = time_us
+            return None
+        if prev is RUNNING:
+            start = self._started.pop(uid, time_us)
+            slice_ = self._text(uid).slice
+            return (
+                f'{{"ph":"X","ts":{start},"dur":{time_us - start},{slice_}'
+                f'"{_STATUS_NAMES[status]}"}}}}'
+            )
+        if status is IDLE:
+            return None
+        text = self._text(uid)
+        head = text.skipped if status is SKIPPED else text.instant
+        return f'{{"ts":{time_us},{head}"{_STATUS_NAMES[status]}"}}}}'
+
+    def finish(self, time_us: int) -> list[str]:
+        """Slices for the nodes still RUNNING at ``time_us`` (status ``RUNNING``)."""
+        events = [
+            f'{{"ph":"X","ts":{start},"dur":{time_us - start},{self._text(uid).slice}"RUNNING"}}}}'
+            for uid, start in sorted(self._started.items())
+        ]
+        self._started.clear()
+        return events
+
+
+class _TraceFile:
+    """A JSON array written event by event: ``[`` now, ``]`` on close."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = path
+        try:
+            self._stream: TextIO = open(path, "w", encoding="utf-8", buffering=1 << 16)  # noqa: SIM115
+        except OSError as exc:
+            raise LoggerError(f"cannot create the trace '{path}': {exc.strerror or exc}") from None
+        self._first = True
+        self._write("[")
+
+    def _write(self, text: str) -> None:
+        try:
+            self._stream.write(text)
+        except (OSError, ValueError) as exc:
+            raise LoggerError(f"cannot write the trace '{self.path}': {exc}") from None
+
+    def events(self, events: Sequence[str]) -> None:
+        if not events:
+            return
+        self._write(("\n" if self._first else ",\n") + ",\n".join(events))
+        self._first = False
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except (OSError, ValueError) as exc:
+            raise LoggerError(f"cannot write the trace '{self.path}': {exc}") from None
+
+    def close(self) -> None:
+        try:
+            self._write("\n]\n")
+        finally:
+            self._stream.close()
+
+
+class ChromeTraceLogger(BatchLogger):
+    """Write the run of ``tree`` as a Chrome/Perfetto trace to ``filepath`` (``.json``).
+
+    The file is a complete JSON array once the logger is closed; viewers also read it
+    before (the closing ``]`` is optional in the Trace Event Format).
+
+    Raises:
+        LoggerError: the file cannot be created or written.
+    """
+
+    def __init__(self, tree: Tree, filepath: str | Path) -> None:
+        self.path = Path(filepath)
+        self._file = _TraceFile(filepath)
+        self.start_us = time.time_ns() // 1000
+        self._last_flush = time.time()
+        self._builder = ChromeTraceBuilder(tree_nodes(tree), f"aiobt {tree.subtrees[0].tree_id}")
+        self._file.events(self._builder.metadata())
+        super().__init__(tree)
+
+    def consume(self, transitions: Sequence[Transition]) -> None:
+        add = self._builder.add
+        origin = self.start_us / 1e6
+        events = [
+            event
+            for timestamp, node, _prev, status in transitions
+            if (event := add(int((timestamp - origin) * 1e6), node.uid, status)) is not None
+        ]
+        self._file.events(events)
+        if transitions and transitions[-1][0] - self._last_flush >= FLUSH_INTERVAL:
+            self._last_flush = transitions[-1][0]
+            self._file.flush()
+
+    def _flush_output(self) -> None:
+        self._file.flush()
+
+    def _close_output(self) -> None:
+        try:
+            self._file.events(self._builder.finish(time.time_ns() // 1000 - self.start_us))
+        finally:
+            self._file.close()
+
+
+def write_chrome_trace_from_btlog(log: BtLog, filepath: str | Path) -> None:
+    """Convert a ``.btlog`` (read with ``read_btlog``) to a Chrome/Perfetto trace.
+
+    Raises:
+        LoggerError: the log's tree XML is broken, or the trace cannot be written.
+    """
+    builder = ChromeTraceBuilder(log.nodes(), f"aiobt {log.tree_id()}")
+    trace = _TraceFile(filepath)
+    try:
+        trace.events(builder.metadata())
+        events = [
+            event
+            for record in log.transitions
+            if (event := builder.add(record.time_us, record.uid, record.status)) is not None
+        ]
+        trace.events(events)
+        end = log.transitions[-1].time_us if log.transitions else 0
+        trace.events(builder.finish(end))
+    finally:
+        trace.close()
