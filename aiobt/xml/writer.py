@@ -123,9 +123,15 @@ def _type_name(declared: object, *, nested: bool) -> str:
     if typing.get_origin(declared) is list:
         (element,) = typing.get_args(declared) or (None,)
         inner = _type_name(element, nested=True)
-        return f"std::vector<{inner}, std::allocator<{inner}> >"
+        return _template("std::vector", inner, _template("std::allocator", inner))
     name = getattr(declared, "__name__", None)
     return name if isinstance(name, str) else str(declared)
+
+
+def _template(name: str, *arguments: str) -> str:
+    """``name<a, b>`` as the C++ demangler spells it: ``> >``, never ``>>``."""
+    text = f"{name}<{', '.join(arguments)}"
+    return text + (" >" if text.endswith(">") else ">")
 
 
 def default_value_string(value: object) -> str | None:
