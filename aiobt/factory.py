@@ -13,12 +13,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from .errors import LogicError, RegistrationError
+from .nodes.actions.test_node import TestNodeConfig
 from .nodes.builtins import BUILTIN_NODES
 from .nodes.coroutine import CoroActionNode
 from .nodes.leaf import SimpleActionNode, SimpleConditionNode
 from .nodes.tree_node import NodeConfig, TreeNode
 from .ports import PortInfo, validate_port_name
 from .status import NodeType
+from .substitution import SubstitutionRule, parse_substitution_json
 from .xml.model import Document, TreeDefinition
 from .xml.reader import ReaderLimits, read_file, read_text
 
@@ -96,6 +98,8 @@ class BehaviorTreeFactory:
         self._enums: dict[str, int] = {}
         self._trees: dict[str, TreeDefinition] = {}
         self._documents: list[Document] = []
+        #: filter -> rule, in the order the filters were first added.
+        self._substitutions: dict[str, SubstitutionRule] = {}
         for registration_id, node_class in BUILTIN_NODES.items():
             self._register(
                 registration_id, node_class, node_class, node_class.provided_ports(), builtin=True
@@ -266,6 +270,49 @@ class BehaviorTreeFactory:
         from .xml.writer import write_tree_nodes_model_xml
 
         return write_tree_nodes_model_xml(self, include_builtin)
+
+    # -- substitution rules -------------------------------------------------------------------
+    def add_substitution_rule(self, filter: str, rule: SubstitutionRule) -> None:
+        """Build ``rule`` in place of the nodes ``filter`` matches, in the trees created from
+        now on (BT.CPP ``addSubstitutionRule``).
+
+        ``filter`` is an instance name, a registration ID, or a full path with the
+        wildcards ``*`` and ``?``; ``rule`` is a registered ID (checked when a tree is
+        created) or a ``TestNodeConfig``. When several filters match a node, the most
+        specific wins (see ``aiobt.substitution``). Adding a filter again replaces its rule.
+
+        Raises:
+            RegistrationError: the filter is empty, or the rule is neither.
+        """
+        # Checked at run time too: the type hints do not stop callers without a type checker.
+        if not isinstance(filter, str) or not filter:  # type: ignore[redundant-expr]
+            raise RegistrationError(
+                f"a substitution filter must be a non-empty string (got {filter!r})"
+            )
+        if not isinstance(rule, (str, TestNodeConfig)) or rule == "":  # type: ignore[redundant-expr]
+            raise RegistrationError(
+                f"the substitution rule of [{filter}] must be a registered ID or a "
+                f"TestNodeConfig (got {rule!r})"
+            )
+        self._substitutions[filter] = rule
+
+    def load_substitution_rule_from_json(self, json_text: str) -> None:
+        """Add the rules of a JSON document (BT.CPP ``loadSubstitutionRuleFromJSON``; the
+        format is in ``aiobt.substitution``).
+
+        Raises:
+            RegistrationError: the document does not follow the format.
+        """
+        for filter_, rule in parse_substitution_json(json_text):
+            self.add_substitution_rule(filter_, rule)
+
+    def clear_substitution_rules(self) -> None:
+        self._substitutions.clear()
+
+    @property
+    def substitution_rules(self) -> Mapping[str, SubstitutionRule]:
+        """The rules by filter, in the order they were added (a copy)."""
+        return dict(self._substitutions)
 
     # -- scripting enums ----------------------------------------------------------------------
     def register_scripting_enum(self, name: str, value: int) -> None:

@@ -5,6 +5,9 @@
   on asyncio and trio.
 * Scripted leaves: ``ScriptedAction``, ``ScriptedCoroAction``, ``ScriptedCondition``,
   ``ScriptedSyncAction`` with their ``Counters``, registered by ``register_scripted``.
+* Test doubles by substitution: ``TestNodeConfig`` and ``TestNode`` (BT.CPP's), for
+  ``factory.add_substitution_rule(filter, TestNodeConfig(...))`` or a JSON file of rules
+  (``factory.load_substitution_rule_from_json``); a rule may also name a scripted leaf's ID.
 * ``TransitionRecorder``: the ``"NAME PREV->NEW"`` lines of a tree, per call.
 * ``wrap_main``: an inline tree body as a whole ``<root BTCPP_format="4">`` document.
 * ``explore_cancellation``: cancel a scenario at every interruption point and check that
@@ -15,6 +18,8 @@
 
 from __future__ import annotations
 
+from ..nodes.actions.test_node import TestNode as TestNode
+from ..nodes.actions.test_node import TestNodeConfig as TestNodeConfig
 from .clock import VirtualClock as VirtualClock
 from .clock import VirtualTimeEventLoop as VirtualTimeEventLoop
 from .clock import current_virtual_clock as current_virtual_clock
@@ -51,6 +56,9 @@ __all__ = (
     "ScriptedSyncAction",
     "Step",
     "register_scripted",
+    # test doubles by substitution
+    "TestNode",
+    "TestNodeConfig",
     # transitions and documents
     "MAIN_TREE_ID",
     "TransitionRecorder",

@@ -29,6 +29,7 @@ from .._context import TreeContext
 from ..blackboard import Blackboard
 from ..convert import convert_from_string, converter_for
 from ..errors import LogicError, PortError, ScriptSyntaxError, UnknownNodeError, XMLError
+from ..nodes.actions.test_node import TestNode, TestNodeConfig
 from ..nodes.control_node import ControlNode
 from ..nodes.decorator_node import DecoratorNode
 from ..nodes.decorators.subtree_node import SubTreeNode
@@ -36,6 +37,7 @@ from ..nodes.tree_node import Conditions, NodeConfig, TreeNode
 from ..ports import PortDirection, PortInfo, blackboard_key, is_valid_port_name
 from ..script import parse_script
 from ..status import NodeType
+from ..substitution import SubstitutionRule, best_rule
 from ..tree import SubtreeInfo, Tree
 from .model import Document, NodeElement, TreeDefinition
 
@@ -167,6 +169,7 @@ class _Builder:
         self.uids = itertools.count(1)
         self.subtrees: list[SubtreeInfo] = []
         self.subtree_paths: set[str] = set()
+        self.substitutions = factory.substitution_rules
 
     def build(self, tree_id: str) -> Tree:
         definition = self._definition(tree_id, None)
@@ -182,9 +185,11 @@ class _Builder:
                 node, children = self._subtree(frame)
             else:
                 node = self._node(frame)
+                # A leaf substituted for a control or decorator replaces its whole branch.
+                has_children = isinstance(node, (ControlNode, DecoratorNode))
                 children = [
                     _Frame(child, node, frame.info, frame.prefix, frame.chain, frame.depth + 1)
-                    for child in frame.element.children
+                    for child in (frame.element.children if has_children else ())
                 ]
             frame.info.nodes.append(node)
             if frame.parent is None:
@@ -286,11 +291,63 @@ class _Builder:
             other_attributes=others,
             conditions=scripts,
         )
-        node = self._construct(element, registration, name, config)
+        substitute = self._substitute(element, name, element.node_id, path)
+        if substitute is None:
+            node = self._construct(element, registration, name, config)
+            registration_id = manifest.registration_id
+        else:
+            node, registration_id = self._construct_substitute(element, substitute, name, config)
         for port, literal in literals.items():
             node.set_literal(port, literal)
-        self._install(node, registration.manifest.registration_id, conditions)
+        self._install(node, registration_id, conditions)
         return node
+
+    # -- substitution rules -------------------------------------------------------------------
+    def _substitute(
+        self, element: NodeElement, name: str, registration_id: str, path: str
+    ) -> tuple[str, SubstitutionRule] | None:
+        if not self.substitutions:
+            return None
+        return best_rule(self.substitutions, name, registration_id, path)
+
+    def _construct_substitute(
+        self,
+        element: NodeElement,
+        substitute: tuple[str, SubstitutionRule],
+        name: str,
+        config: NodeConfig,
+    ) -> tuple[TreeNode, str]:
+        """The node a substitution rule builds instead, and its registration ID."""
+        filter_, rule = substitute
+        if isinstance(rule, TestNodeConfig):
+            try:
+                return TestNode(name, config, rule), "TestNode"
+            except ScriptSyntaxError as exc:
+                raise exc.located(f"{_where(element)}, substitution rule [{filter_}]") from None
+            except LogicError as exc:
+                raise XMLError(
+                    f"{element.describe()}, substitution rule [{filter_}]: {exc}",
+                    filename=element.filename,
+                    line=element.line,
+                ) from None
+        registration = self.factory.registration(rule)
+        if registration is None:
+            raise XMLError(
+                f"{element.describe()}: Substituted Node ID [{rule}] not found (substitution "
+                f"rule [{filter_}])",
+                filename=element.filename,
+                line=element.line,
+            )
+        kind = registration.manifest.node_type
+        if kind in (NodeType.CONTROL, NodeType.DECORATOR) and not element.children:
+            raise XMLError(
+                f"{element.describe()}: the substitution rule [{filter_}] builds the "
+                f"{kind.value.lower()} [{rule}], which needs children, in place of a node "
+                "without any",
+                filename=element.filename,
+                line=element.line,
+            )
+        return self._construct(element, registration, name, config), rule
 
     def _construct(
         self,
@@ -388,7 +445,6 @@ class _Builder:
                 f"Recursive behavior tree cycle detected: tree '{subtree_id}' references "
                 f"itself (directly or indirectly): {cycle}"
             )
-        definition = self._definition(subtree_id, element)
         uid = next(self.uids)
         written = element.name
         # The instance's path (its nodes' prefix) and the SubTree node's own full path differ
@@ -397,6 +453,10 @@ class _Builder:
         path = frame.prefix + (written if written is not None else f"{subtree_id}::{uid}")
         name = written if written is not None else subtree_id
         node_path = frame.prefix + name + (f"::{uid}" if name == subtree_id else "")
+        substituted = self._substituted_subtree(frame, name, node_path, uid)
+        if substituted is not None:
+            return substituted, []
+        definition = self._definition(subtree_id, element)
         if path in self.subtree_paths:
             raise element.error(
                 f"Duplicate SubTree path detected: '{path}'. Give each SubTree instance under "
@@ -453,6 +513,37 @@ class _Builder:
             definition.root, node, info, path + "/", (*frame.chain, subtree_id), frame.depth + 1
         )
         return node, [child]
+
+    def _substituted_subtree(
+        self, frame: _Frame, name: str, node_path: str, uid: int
+    ) -> TreeNode | None:
+        """The node a substitution rule builds in place of a SubTree (which is then not
+        expanded), or ``None``."""
+        element = frame.element
+        substitute = self._substitute(element, name, "SubTree", node_path)
+        if substitute is None:
+            return None
+        conditions = Conditions()
+        scripts: dict[str, str] = {}
+        ports: dict[str, str] = {}
+        for attribute, value in element.attributes:
+            slot = CONDITION_ATTRIBUTES.get(attribute)
+            if slot is not None:
+                setattr(conditions, slot, self._script(element, attribute, value))
+                scripts[attribute] = value
+            elif is_valid_port_name(attribute):
+                ports[attribute] = value
+        config = NodeConfig(
+            frame.info.blackboard,
+            input_ports=ports,
+            enums=self.enums,
+            path=node_path,
+            uid=uid,
+            conditions=scripts,
+        )
+        node, registration_id = self._construct_substitute(element, substitute, name, config)
+        self._install(node, registration_id, conditions)
+        return node
 
     def _subtree_ports(self, subtree_id: str) -> dict[str, Any]:
         ports: dict[str, Any] = {}
