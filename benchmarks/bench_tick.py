@@ -6,19 +6,27 @@ Trees, each with Python leaves that succeed:
   leaf   one leaf (1 node per tick: the fixed cost of a tick).
 ``wide+pre`` is ``wide`` with a ``_skipIf="false"`` pre-condition and a ``_post`` script on
 every leaf in aiobt and BT.CPP (py_trees has no equivalent).
+``wide+log`` is ``wide`` observed: in aiobt a ``TreeObserver``, a ``FileLogger2`` and a
+``SqliteLogger``; in BT.CPP its ``FileLogger`` (the only logger behaviortreepy has).
+``wide+all`` adds aiobt's ``JsonLinesLogger`` and ``ChromeTraceLogger``. Their cost is also
+given against aiobt's own ``wide`` row (the issue's limit: 1.3x).
 
 Prints microseconds per node-tick and the ratios. Run: ``python benchmarks/bench_tick.py``.
 """
 
 from __future__ import annotations
 
+import tempfile
 import time
 from collections.abc import Callable
+from contextlib import ExitStack
+from pathlib import Path
 from typing import Any
 
 import anyio
 
 import aiobt
+from aiobt.loggers import ChromeTraceLogger, FileLogger2, JsonLinesLogger, SqliteLogger
 
 ROUNDS = 5  # best of ROUNDS; each round runs enough ticks to last about 0.2 s
 
@@ -44,7 +52,11 @@ TREES: dict[str, tuple[str, int]] = {
     "deep": (_xml_deep(PLAIN_LEAF), 401),
     "leaf": (_wrap(PLAIN_LEAF), 1),
     "wide+pre": (_xml_wide(PRE_LEAF), 1011),
+    "wide+log": (_xml_wide(PLAIN_LEAF), 1011),
+    "wide+all": (_xml_wide(PLAIN_LEAF), 1011),
 }
+#: The rows measured with observers attached, and the row they are compared with.
+OBSERVED = {"wide+log": "wide", "wide+all": "wide"}
 
 
 def _best(run_ticks: Callable[[int], float], nodes: int) -> float:
@@ -62,11 +74,29 @@ class Leaf(aiobt.SyncActionNode):
         return aiobt.NodeStatus.SUCCESS
 
 
-def bench_aiobt(xml: str, nodes: int) -> float:
+def _attach(shape: str, tree: aiobt.Tree, folder: Path, stack: ExitStack) -> None:
+    """The observers of the ``wide+log`` and ``wide+all`` rows, closed by ``stack``."""
+    if shape not in OBSERVED:
+        return
+    stack.enter_context(aiobt.TreeObserver(tree))
+    stack.enter_context(FileLogger2(tree, folder / "run.btlog"))
+    stack.enter_context(SqliteLogger(tree, folder / "run.db3"))
+    if shape == "wide+all":
+        stack.enter_context(JsonLinesLogger(tree, folder / "run.jsonl"))
+        stack.enter_context(ChromeTraceLogger(tree, folder / "run.json"))
+
+
+def bench_aiobt(xml: str, nodes: int, shape: str = "") -> float:
+    with tempfile.TemporaryDirectory() as folder, ExitStack() as stack:
+        return _bench_aiobt(xml, nodes, shape, Path(folder), stack)
+
+
+def _bench_aiobt(xml: str, nodes: int, shape: str, folder: Path, stack: ExitStack) -> float:
     factory = aiobt.BehaviorTreeFactory()
     factory.register_node_type("Leaf", Leaf)
     tree = factory.create_tree_from_text(xml)
     tree.root_blackboard().set("n", 0)
+    _attach(shape, tree, folder, stack)
 
     async def main() -> float:
         async with tree:
@@ -121,7 +151,7 @@ def bench_py_trees(shape: str, nodes: int) -> float | None:
 
 
 # -- BT.CPP -------------------------------------------------------------------------------------
-def bench_btcpp(xml: str, nodes: int) -> float | None:
+def bench_btcpp(xml: str, nodes: int, shape: str = "") -> float | None:
     try:
         import behaviortreepy as bt
     except ImportError:
@@ -130,7 +160,17 @@ def bench_btcpp(xml: str, nodes: int) -> float | None:
     success = bt.NodeStatus.SUCCESS
     factory.register_simple_action("Leaf", lambda node: success)
     tree = factory.create_tree_from_text(xml)
+    if shape in OBSERVED:
+        with tempfile.TemporaryDirectory() as folder:
+            logger = bt.FileLogger(tree, str(Path(folder) / "run.btlog"))
+            try:
+                return _bench_btcpp_tree(tree, nodes)
+            finally:
+                del logger
+    return _bench_btcpp_tree(tree, nodes)
 
+
+def _bench_btcpp_tree(tree: Any, nodes: int) -> float:
     def ticks(n: int) -> float:
         tick = tree.tick_exactly_once
         start = time.perf_counter()
@@ -154,14 +194,18 @@ def main() -> None:
     print(
         f"{'tree':<10} {'aiobt':>8} {'py_trees':>8} {'BT.CPP':>8} {'/py_trees':>9} {'/BT.CPP':>7}"
     )
+    ours_by_shape: dict[str, float] = {}
     for shape, (xml, nodes) in TREES.items():
-        ours = bench_aiobt(xml, nodes)
-        pyt = None if shape.endswith("+pre") else bench_py_trees(shape, nodes)
-        cpp = bench_btcpp(xml, nodes)
+        ours = ours_by_shape[shape] = bench_aiobt(xml, nodes, shape)
+        pyt = None if "+" in shape else bench_py_trees(shape, nodes)
+        cpp = bench_btcpp(xml, nodes, shape)
         print(
             f"{shape:<10} {_fmt(ours)} {_fmt(pyt)} {_fmt(cpp)} {_ratio(ours, pyt):>9} "
             f"{_ratio(ours, cpp):>7}"
         )
+    print("observers attached, against the same tree without them (aiobt):")
+    for shape, plain in OBSERVED.items():
+        print(f"{shape:<10} {ours_by_shape[shape] / ours_by_shape[plain]:6.2f}x {plain}")
 
 
 if __name__ == "__main__":

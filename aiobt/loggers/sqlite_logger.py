@@ -69,6 +69,8 @@ _SCHEMA: Final = (
     "xml_tree   TEXT NOT NULL);",
 )
 _INSERT: Final = "INSERT INTO Transitions VALUES (?, ?, ?, ?, ?, ?)"
+#: Batches (about ``BATCH_SIZE`` rows each) queued for the writer thread at most.
+_QUEUED_BATCHES: Final = 64
 
 
 class _Flushed:
@@ -85,7 +87,9 @@ class SqliteLogger(BatchLogger):
     """Log every status change of ``tree`` to the SQLite file ``filepath``.
 
     Rows are written by a thread of the logger, one transaction per batch; ``flush()``
-    waits until every row so far is committed, ``close()`` until all are.
+    waits until every row so far is committed, ``close()`` until all are. When the tree
+    changes faster than SQLite can insert (about a microsecond per row), the tick waits for
+    the writer once 64 batches are queued, rather than queueing without limit.
 
     Args:
         tree: the tree to log.
@@ -122,7 +126,9 @@ class SqliteLogger(BatchLogger):
         self._last_timestamp = 0
         #: uid -> when its current RUNNING period started (µs).
         self._started: dict[int, int] = {}
-        self._queue: queue.SimpleQueue[list[Row] | _Flushed | object] = queue.SimpleQueue()
+        # Bounded: a tree that changes faster than SQLite inserts (a wide tree ticked in a
+        # loop) waits for the writer instead of queueing without limit.
+        self._queue: queue.Queue[list[Row] | _Flushed | object] = queue.Queue(_QUEUED_BATCHES)
         self._writer_error: BaseException | None = None
         self._writer = threading.Thread(
             target=self._write_rows, name=f"aiobt SqliteLogger {path.name}", daemon=True
@@ -186,7 +192,7 @@ class SqliteLogger(BatchLogger):
         while not stop:
             items = [self._queue.get()]
             # Everything queued meanwhile too: one transaction for all of it.
-            while not self._queue.empty():
+            while not self._queue.empty() and len(items) < _QUEUED_BATCHES:
                 items.append(self._queue.get())
             rows = [row for item in items if isinstance(item, list) for row in item]
             if rows and self._writer_error is None:
