@@ -21,6 +21,28 @@ GOLDEN: Final = Path(__file__).parent / "data" / "golden" / "btcpp-4.10"
 PROBE_XML: Final = (GOLDEN / "probe_tree.xml").read_text()
 #: How many times the probe ran its tree to completion.
 PROBE_RUNS: Final = 2
+#: The probe with a ``Leaf`` (a simple action, to register in both engines: behaviortreepy
+#: registers no ports) in place of ``MyAction``, and a ReactiveFallback that halts nothing.
+PROBE_WITH_LEAVES: Final = """
+<root BTCPP_format="4" main_tree_to_execute="MainTree">
+  <BehaviorTree ID="MainTree">
+    <Sequence name="root_seq">
+      <Script code="counter:=0; value:=3; flag:=true; ratio:=0.5; label:='hi'"/>
+      <Leaf name="act" _onSuccess="counter+=1"/>
+      <SubTree ID="Child" name="child_named" value="{counter}"/>
+      <SubTree ID="Child" _autoremap="true"/>
+      <Fallback>
+        <Inverter><AlwaysSuccess/></Inverter>
+        <Leaf name="fb_ok" _skipIf="counter > 100"/>
+      </Fallback>
+      <ReactiveFallback><AlwaysFailure/><Leaf name="last"/></ReactiveFallback>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="Child">
+    <Sequence><ScriptCondition code="value >= 0"/><Leaf name="child_ok"/></Sequence>
+  </BehaviorTree>
+</root>
+"""
 
 
 @dataclass

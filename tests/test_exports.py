@@ -14,11 +14,16 @@ PUBLIC_MODULES = [
     "aiobt.convert",
     "aiobt.errors",
     "aiobt.factory",
+    "aiobt.json_export",
+    "aiobt.loggers",
+    "aiobt.observers",
     "aiobt.ports",
     "aiobt.script",
     "aiobt.status",
+    "aiobt.substitution",
     "aiobt.testing",
     "aiobt.tree",
+    "aiobt.xml.writer",
 ]
 
 

@@ -21,11 +21,11 @@ import json
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Final, TextIO
+from typing import TYPE_CHECKING, Final
 
-from ..errors import LoggerError
 from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..status import NodeStatus
+from ._files import open_text, writing
 from .node_table import LoggedNode, tree_nodes
 
 if TYPE_CHECKING:
@@ -124,20 +124,16 @@ class ChromeTraceBuilder:
 class _TraceFile:
     """A JSON array written event by event: ``[`` now, ``]`` on close."""
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, what: str) -> None:
         self.path = path
-        try:
-            self._stream: TextIO = open(path, "w", encoding="utf-8", buffering=1 << 16)  # noqa: SIM115
-        except OSError as exc:
-            raise LoggerError(f"cannot create the trace '{path}': {exc.strerror or exc}") from None
+        self.what = what
+        self._stream = open_text(path, what)
         self._first = True
         self._write("[")
 
     def _write(self, text: str) -> None:
-        try:
+        with writing(self.what, self.path):
             self._stream.write(text)
-        except (OSError, ValueError) as exc:
-            raise LoggerError(f"cannot write the trace '{self.path}': {exc}") from None
 
     def events(self, events: Sequence[str]) -> None:
         if not events:
@@ -146,10 +142,8 @@ class _TraceFile:
         self._first = False
 
     def flush(self) -> None:
-        try:
+        with writing(self.what, self.path):
             self._stream.flush()
-        except (OSError, ValueError) as exc:
-            raise LoggerError(f"cannot write the trace '{self.path}': {exc}") from None
 
     def close(self) -> None:
         try:
@@ -170,7 +164,7 @@ class ChromeTraceLogger(BatchLogger):
 
     def __init__(self, tree: Tree, filepath: str | Path) -> None:
         self.path = Path(filepath)
-        self._file = _TraceFile(filepath)
+        self._file = _TraceFile(filepath, "ChromeTraceLogger")
         self.start_us = time.time_ns() // 1000
         self._last_flush = time.time()
         self._builder = ChromeTraceBuilder(tree_nodes(tree), f"aiobt {tree.subtrees[0].tree_id}")
@@ -207,7 +201,7 @@ def write_chrome_trace_from_btlog(log: BtLog, filepath: str | Path) -> None:
         LoggerError: the log's tree XML is broken, or the trace cannot be written.
     """
     builder = ChromeTraceBuilder(log.nodes(), f"aiobt {log.tree_id()}")
-    trace = _TraceFile(filepath)
+    trace = _TraceFile(filepath, "write_chrome_trace_from_btlog")
     try:
         trace.events(builder.metadata())
         events = [

@@ -18,11 +18,12 @@ __all__ = ("FileLogger2",)
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, BinaryIO, Final
+from typing import TYPE_CHECKING, Final
 
 from ..errors import LoggerError
 from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..xml.writer import write_tree_to_xml
+from ._files import open_binary, writing
 from .btlog import _HEADER, _START, MAGIC, RECORD, VERSION
 from .node_table import check_uint16_uids
 
@@ -30,7 +31,6 @@ if TYPE_CHECKING:
     from ..tree import Tree
 
 _MICROSECONDS: Final = (1 << 48) - 1
-_BUFFER_SIZE: Final = 1 << 16
 
 
 class FileLogger2(BatchLogger):
@@ -53,12 +53,7 @@ class FileLogger2(BatchLogger):
             )
         check_uint16_uids(tree, "FileLogger2")
         xml = write_tree_to_xml(tree, True, True).encode("utf-8")
-        try:
-            self._file: BinaryIO = open(path, "wb", buffering=_BUFFER_SIZE)  # noqa: SIM115
-        except OSError as exc:
-            raise LoggerError(
-                f"FileLogger2: cannot create '{filepath}': {exc.strerror or exc}"
-            ) from None
+        self._file = open_binary(filepath, "FileLogger2")
         self.path = path
         #: The logger's start: microseconds since the Unix epoch (the file's time origin).
         self.start_us = time.time_ns() // 1000
@@ -69,10 +64,8 @@ class FileLogger2(BatchLogger):
         super().__init__(tree)
 
     def _write(self, data: bytes) -> None:
-        try:
+        with writing("FileLogger2", self.path):
             self._file.write(data)
-        except (OSError, ValueError) as exc:
-            raise LoggerError(f"FileLogger2: cannot write '{self.path}': {exc}") from None
 
     def consume(self, transitions: Sequence[Transition]) -> None:
         pack = RECORD.pack
@@ -93,16 +86,12 @@ class FileLogger2(BatchLogger):
             self._flush_output()
 
     def _flush_output(self) -> None:
-        try:
+        with writing("FileLogger2", self.path):
             self._file.flush()
-        except (OSError, ValueError) as exc:
-            raise LoggerError(f"FileLogger2: cannot write '{self.path}': {exc}") from None
 
     def _close_output(self) -> None:
-        try:
+        with writing("FileLogger2", self.path):
             self._file.close()
-        except OSError as exc:
-            raise LoggerError(f"FileLogger2: cannot write '{self.path}': {exc}") from None
 
     def __repr__(self) -> str:
         return f"<FileLogger2 {str(self.path)!r}{' closed' if self.closed else ''}>"

@@ -26,9 +26,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Final, TextIO
 
-from ..errors import LoggerError
 from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..status import NodeStatus
+from ._files import open_text, writing
 
 if TYPE_CHECKING:
     from ..nodes.tree_node import TreeNode
@@ -67,12 +67,7 @@ class JsonLinesLogger(BatchLogger):
 
     def __init__(self, tree: Tree, target: str | Path | TextIO) -> None:
         if isinstance(target, (str, Path)):
-            try:
-                self._stream: TextIO = open(target, "w", encoding="utf-8", buffering=1 << 16)  # noqa: SIM115
-            except OSError as exc:
-                raise LoggerError(
-                    f"JsonLinesLogger: cannot create '{target}': {exc.strerror or exc}"
-                ) from None
+            self._stream: TextIO = open_text(target, "JsonLinesLogger")
             self._owned = True
             self.name = str(target)
         else:
@@ -111,10 +106,8 @@ class JsonLinesLogger(BatchLogger):
         super().__init__(tree)
 
     def _write(self, text: str) -> None:
-        try:
+        with writing("JsonLinesLogger", self.name):
             self._stream.write(text)
-        except (OSError, ValueError) as exc:
-            raise LoggerError(f"JsonLinesLogger: cannot write '{self.name}': {exc}") from None
 
     def consume(self, transitions: Sequence[Transition]) -> None:
         lines: list[str] = []
@@ -146,10 +139,8 @@ class JsonLinesLogger(BatchLogger):
             self._flush_output()
 
     def _flush_output(self) -> None:
-        try:
+        with writing("JsonLinesLogger", self.name):
             self._stream.flush()
-        except (OSError, ValueError) as exc:
-            raise LoggerError(f"JsonLinesLogger: cannot write '{self.name}': {exc}") from None
 
     def _close_output(self) -> None:
         try:

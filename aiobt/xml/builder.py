@@ -44,16 +44,17 @@ from .model import Document, NodeElement, TreeDefinition
 if TYPE_CHECKING:
     from ..factory import BehaviorTreeFactory, NodeRegistration
 
-#: XML attribute -> the Conditions slot it fills.
+#: XML attribute -> the Conditions slot it fills, in BT.CPP's order (its PreCond, then
+#: PostCond enums): the order write_tree_to_xml writes them in.
 CONDITION_ATTRIBUTES: Final = {
     "_failureIf": "failure_if",
     "_successIf": "success_if",
     "_skipIf": "skip_if",
     "_while": "while_",
-    "_onSuccess": "on_success",
-    "_onFailure": "on_failure",
-    "_post": "post",
     "_onHalted": "on_halted",
+    "_onFailure": "on_failure",
+    "_onSuccess": "on_success",
+    "_post": "post",
 }
 _AUTOREMAP: Final = "_autoremap"
 #: The deepest tree (levels, SubTrees included) the builder accepts.

@@ -56,7 +56,7 @@ from ..nodes.decorator_node import DecoratorNode
 from ..nodes.decorators.subtree_node import SubTreeNode
 from ..ports import NO_DEFAULT, PortDirection, PortInfo
 from ..status import NodeStatus
-from .builder import registrations_of
+from .builder import CONDITION_ATTRIBUTES, registrations_of
 
 if TYPE_CHECKING:
     from ..factory import BehaviorTreeFactory, NodeManifest, NodeRegistration
@@ -75,17 +75,6 @@ _SCALAR_NAMES: Final[dict[object, str]] = {
     NodeStatus: "BT::NodeStatus",
 }
 _ANY_TYPE: Final = "BT::AnyTypeAllowed"
-#: BT.CPP's attribute names of the conditions, in the order it writes them (PreCond, PostCond).
-_CONDITION_ORDER: Final = (
-    "_failureIf",
-    "_successIf",
-    "_skipIf",
-    "_while",
-    "_onHalted",
-    "_onFailure",
-    "_onSuccess",
-    "_post",
-)
 _DIRECTION_TAGS: Final = {
     PortDirection.INPUT: "input_port",
     PortDirection.OUTPUT: "output_port",
@@ -284,7 +273,9 @@ def _node_attributes(
         if port not in config.input_ports
     )
     attributes.extend(
-        (name, config.conditions[name]) for name in _CONDITION_ORDER if name in config.conditions
+        (name, config.conditions[name])
+        for name in CONDITION_ATTRIBUTES
+        if name in config.conditions
     )
     return attributes
 

@@ -100,5 +100,6 @@ def test_file_that_cannot_be_created(tmp_path: Path) -> None:
     with pytest.raises(LoggerError) as error:
         ChromeTraceLogger(tree, tmp_path / "no" / "run.json")
     assert str(error.value) == (
-        f"cannot create the trace '{tmp_path / 'no' / 'run.json'}': No such file or directory"
+        f"ChromeTraceLogger: cannot create '{tmp_path / 'no' / 'run.json'}': "
+        "No such file or directory"
     )

@@ -15,7 +15,7 @@ from aiobt import LoggerError, NodeStatus
 from aiobt.loggers import FileLogger2, read_btlog
 from aiobt.loggers.btlog import MAGIC, RECORD
 from aiobt.testing import wrap_main
-from tests.golden import GOLDEN, canonical_xml, probe_tree, run_probe
+from tests.golden import GOLDEN, PROBE_WITH_LEAVES, canonical_xml, probe_tree, run_probe
 
 pytestmark = pytest.mark.anyio
 
@@ -63,29 +63,6 @@ def bt() -> Any:
     return pytest.importorskip("behaviortreepy")
 
 
-#: The probe with built-in leaves (behaviortreepy registers no ports) and a skipped node.
-ORACLE_XML = """
-<root BTCPP_format="4" main_tree_to_execute="MainTree">
-  <BehaviorTree ID="MainTree">
-    <Sequence name="root_seq">
-      <Script code="counter:=0; value:=3"/>
-      <Leaf name="act" _onSuccess="counter+=1"/>
-      <SubTree ID="Child" name="child_named" value="{counter}"/>
-      <SubTree ID="Child" _autoremap="true"/>
-      <Fallback>
-        <Inverter><AlwaysSuccess/></Inverter>
-        <Leaf name="fb_ok" _skipIf="counter > 100"/>
-      </Fallback>
-      <ReactiveFallback><AlwaysFailure/><Leaf name="last"/></ReactiveFallback>
-    </Sequence>
-  </BehaviorTree>
-  <BehaviorTree ID="Child">
-    <Sequence><ScriptCondition code="value >= 0"/><Leaf name="child_ok"/></Sequence>
-  </BehaviorTree>
-</root>
-"""
-
-
 def _their_log(bt: Any, path: Path, expected: int) -> bytes:
     """behaviortreepy's log of three runs, once its writer thread wrote ``expected`` records.
 
@@ -94,7 +71,7 @@ def _their_log(bt: Any, path: Path, expected: int) -> bytes:
     """
     factory = bt.BehaviorTreeFactory()
     factory.register_simple_action("Leaf", lambda node: bt.NodeStatus.SUCCESS)
-    tree = factory.create_tree_from_text(ORACLE_XML)
+    tree = factory.create_tree_from_text(PROBE_WITH_LEAVES)
     logger = bt.FileLogger(tree, str(path))
     for _ in range(3):
         assert tree.tick_while_running(0) == bt.NodeStatus.SUCCESS
@@ -110,7 +87,7 @@ def _their_log(bt: Any, path: Path, expected: int) -> bytes:
 async def test_same_run_as_behaviortreepy_file_logger(bt: Any, tmp_path: Path) -> None:
     ours = aiobt.BehaviorTreeFactory()
     ours.register_simple_action("Leaf", lambda node: NodeStatus.SUCCESS)
-    tree = ours.create_tree_from_text(ORACLE_XML)
+    tree = ours.create_tree_from_text(PROBE_WITH_LEAVES)
     with FileLogger2(tree, tmp_path / "ours.btlog"):
         for _ in range(3):
             assert await tree.tick_while_running(0) is NodeStatus.SUCCESS

@@ -18,7 +18,7 @@ import pytest
 import aiobt
 from aiobt.loggers import read_btlog
 from aiobt.loggers.node_table import nodes_from_tree_xml
-from tests.golden import canonical_xml
+from tests.golden import PROBE_WITH_LEAVES, canonical_xml
 
 pytestmark = [pytest.mark.anyio, pytest.mark.oracle]
 
@@ -47,29 +47,6 @@ NESTED = """
   </BehaviorTree>
   <BehaviorTree ID="B">
     <Fallback name="fb"><Leaf name="b_leaf"/></Fallback>
-  </BehaviorTree>
-</root>
-"""
-
-PROBE_LIKE = """
-<root BTCPP_format="4" main_tree_to_execute="MainTree">
-  <BehaviorTree ID="MainTree">
-    <Sequence name="root_seq">
-      <Script code="counter:=0; value:=3; flag:=true; ratio:=0.5; label:='hi'"/>
-      <Leaf name="act" _onSuccess="counter+=1"/>
-      <SubTree ID="Child" name="child_named" value="{counter}"/>
-      <SubTree ID="Child" _autoremap="true"/>
-      <Fallback>
-        <Inverter><AlwaysSuccess/></Inverter>
-        <Leaf name="fb_ok" _skipIf="counter > 100"/>
-      </Fallback>
-    </Sequence>
-  </BehaviorTree>
-  <BehaviorTree ID="Child">
-    <Sequence>
-      <ScriptCondition code="value >= 0"/>
-      <Leaf name="child_ok"/>
-    </Sequence>
   </BehaviorTree>
 </root>
 """
@@ -111,7 +88,7 @@ BUILTINS = """
 </Sequence></BehaviorTree></root>
 """
 
-TREES = {"nested": (NESTED, True), "probe": (PROBE_LIKE, True), "chain": (CHAIN, True)}
+TREES = {"nested": (NESTED, True), "probe": (PROBE_WITH_LEAVES, True), "chain": (CHAIN, True)}
 TREES["builtins"] = (BUILTINS, False)
 
 

@@ -4,16 +4,12 @@ from __future__ import annotations
 
 __all__ = ("SleepNode",)
 
-from typing import TYPE_CHECKING, ClassVar, Final
+from typing import ClassVar, Final
 
-from ...errors import BlackboardError, TreeStateError
+from ...errors import BlackboardError
 from ...ports import PortsList, input_port
 from ...status import NodeStatus
-from ..coroutine import StatefulActionNode
-from ..tree_node import NodeConfig
-
-if TYPE_CHECKING:
-    from ..._timers import TimerHandle
+from ._timer_action import TimerActionNode
 
 RUNNING = NodeStatus.RUNNING
 SUCCESS = NodeStatus.SUCCESS
@@ -21,7 +17,7 @@ SUCCESS = NodeStatus.SUCCESS
 MSEC: Final = "msec"
 
 
-class SleepNode(StatefulActionNode):
+class SleepNode(TimerActionNode):
     """Stays RUNNING for ``msec`` milliseconds, then returns SUCCESS.
 
     - ``msec == 0`` -> SUCCESS in the tick that starts it;
@@ -52,13 +48,6 @@ class SleepNode(StatefulActionNode):
 
     ports: ClassVar[PortsList] = (input_port(MSEC, int, type_name="unsigned int"),)
 
-    def __init__(self, name: str, config: NodeConfig) -> None:
-        super().__init__(name, config)
-        # Invariant: _timer is not None only while the node is RUNNING and waiting.
-        self._timer: TimerHandle | None = None
-        #: Set by the timer callback; consumed by the next on_running().
-        self._fired = False
-
     def on_start(self) -> NodeStatus:
         try:
             msec = self.get_input(MSEC)
@@ -72,35 +61,7 @@ class SleepNode(StatefulActionNode):
             )
         if msec == 0:
             return SUCCESS
-        context = self._context
-        if context is None:
-            raise TreeStateError(f"Sleep node '{self.full_path}' is not part of a tree")
-        self._cancel_timer()
-        self._fired = False
-        self._timer = context.call_later(msec / 1000.0, self._on_timer)
-        self._quiet = self._may_be_quiet()
-        return RUNNING
+        return self._start_timer(msec / 1000.0)
 
     def on_running(self) -> NodeStatus:
-        if self._fired:
-            self._fired = False
-            return SUCCESS
-        self._quiet = self._may_be_quiet()
-        return RUNNING
-
-    def on_halted(self) -> None:
-        self._quiet = False
-        self._cancel_timer()
-        self._fired = False
-
-    def _on_timer(self) -> None:
-        self._timer = None
-        self._fired = True
-        self._wake()
-        self.emit_wake_up()
-
-    def _cancel_timer(self) -> None:
-        timer = self._timer
-        if timer is not None:
-            self._timer = None
-            timer.cancel()
+        return SUCCESS if self._timer_fired() else RUNNING

@@ -7,16 +7,13 @@ __all__ = ("TestNode", "TestNodeConfig")
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, ClassVar
+from typing import ClassVar
 
-from ...errors import LogicError, ScriptError, TreeStateError
+from ...errors import LogicError, ScriptError
 from ...script import CompiledScript, parse_script
 from ...status import NodeStatus
-from ..coroutine import StatefulActionNode
 from ..tree_node import NodeConfig
-
-if TYPE_CHECKING:
-    from ..._timers import TimerHandle
+from ._timer_action import TimerActionNode
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
@@ -64,7 +61,7 @@ def _compile(code: str) -> CompiledScript | None:
     return parse_script(code) if code.strip() else None
 
 
-class TestNode(StatefulActionNode):
+class TestNode(TimerActionNode):
     """Completes with the configured status, now or after ``async_delay`` milliseconds,
     running the configured scripts.
 
@@ -99,45 +96,15 @@ class TestNode(StatefulActionNode):
         self._success_script = _compile(test_config.success_script)
         self._failure_script = _compile(test_config.failure_script)
         self._post_script = _compile(test_config.post_script)
-        self._timer: TimerHandle | None = None
-        self._completed = False
 
     def on_start(self) -> NodeStatus:
         delay = self.test_config.async_delay
         if delay <= 0:
             return self._complete()
-        context = self._context
-        if context is None:
-            raise TreeStateError(f"TestNode '{self.full_path}' is not part of a tree")
-        self._cancel_timer()
-        self._completed = False
-        self._timer = context.call_later(delay / 1000.0, self._on_timer)
-        self._quiet = self._may_be_quiet()
-        return RUNNING
+        return self._start_timer(delay / 1000.0)
 
     def on_running(self) -> NodeStatus:
-        if self._completed:
-            self._completed = False
-            return self._complete()
-        self._quiet = self._timer is not None and self._may_be_quiet()
-        return RUNNING
-
-    def on_halted(self) -> None:
-        self._quiet = False
-        self._cancel_timer()
-        self._completed = False
-
-    def _on_timer(self) -> None:
-        self._timer = None
-        self._completed = True
-        self._wake()
-        self.emit_wake_up()
-
-    def _cancel_timer(self) -> None:
-        timer = self._timer
-        if timer is not None:
-            self._timer = None
-            timer.cancel()
+        return self._complete() if self._timer_fired() else RUNNING
 
     def _status_enums(self) -> Mapping[str, int]:
         """The node's enums, and the status names (for ``return_status_script`` only, so
