@@ -9,8 +9,8 @@ from __future__ import annotations
 __all__ = ("Conditions", "NodeConfig", "TreeNode")
 
 import functools
-import time
 from collections.abc import Callable, Iterator, Mapping
+from time import time as _time
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..blackboard import EMPTY
@@ -76,6 +76,7 @@ class NodeConfig:
 
     __slots__ = (
         "blackboard",
+        "conditions",
         "enums",
         "input_ports",
         "manifest_ports",
@@ -96,6 +97,7 @@ class NodeConfig:
         uid: int = 0,
         other_attributes: Mapping[str, str] | None = None,
         manifest_ports: PortsList | None = None,
+        conditions: Mapping[str, str] | None = None,
     ) -> None:
         self.blackboard = blackboard
         #: port name -> the text given in the XML, or the default's text.
@@ -110,6 +112,8 @@ class NodeConfig:
         #: ``register_simple_action(..., ports=[...])`` or a class registered with other
         #: ports reads its ports with their types and defaults. None: the class's ports.
         self.manifest_ports: PortsList | None = manifest_ports
+        #: The pre- and post-condition scripts as written: attribute (``_skipIf``) -> code.
+        self.conditions: dict[str, str] = dict(conditions or {})
 
 
 _NO_OBSERVERS: list[StatusCallback] = []
@@ -209,8 +213,7 @@ class TreeNode:
         prev = self.status
         if result is not prev or result is IDLE:
             if result is SKIPPED:
-                if self._idle_when_skipped and prev is not IDLE:
-                    self.reset_status()
+                self._notify_skipped()
             elif result is IDLE:
                 self.set_status(result)  # raises the LogicError, even when already IDLE
             else:
@@ -248,14 +251,24 @@ class TreeNode:
             if conditions.post is not None:
                 self._run_script(conditions.post)
         if result is SKIPPED:
-            if self._idle_when_skipped and self.status is not IDLE:
-                self.reset_status()
+            self._notify_skipped()
         elif result is not self.status or result is IDLE:
             self.set_status(result)
         if result is RUNNING and self._forwards_quiet:
             child = self._quiet_source()
             self._quiet = conditions.while_ is None and child is not None and child._quiet
         return result
+
+    def _notify_skipped(self) -> None:
+        """The node returned SKIPPED: it is IDLE after the tick (controls and decorators go
+        back to it), and SKIPPED is never stored. Observers see ``IDLE -> SKIPPED -> IDLE``
+        (BT.CPP notifies nothing, see docs/differences.md); a leaf that stays RUNNING
+        notifies nothing."""
+        if self._idle_when_skipped and self.status is not IDLE:
+            self.reset_status()
+        if self._observers and self.status is IDLE:
+            self._notify(IDLE, SKIPPED)
+            self._notify(SKIPPED, IDLE)
 
     def _check_pre_conditions(self, conditions: Conditions) -> NodeStatus | None:
         status = self.status
@@ -353,9 +366,15 @@ class TreeNode:
                 self._notify(prev, IDLE)
 
     def _notify(self, prev: NodeStatus, status: NodeStatus) -> None:
+        observers = self._observers
         context = self._context
-        timestamp = context.observer_time() if context is not None else time.time()
-        for callback in tuple(self._observers):
+        # The loop's clock anchored to the wall clock (virtual under aiobt.testing).
+        timestamp = context.observer_time() if context is not None else _time()
+        if len(observers) == 1:  # the common case (one StatusChangeLogger, or the batch buffer)
+            observers[0](timestamp, self, prev, status)
+            return
+        # A copy: a callback may close its logger, which removes it from the list.
+        for callback in tuple(observers):
             callback(timestamp, self, prev, status)
 
     def _wake(self) -> None:

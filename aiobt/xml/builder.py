@@ -8,11 +8,18 @@ iterative, so a 5,000-deep chain of decorators builds without a RecursionError.
 
 from __future__ import annotations
 
-__all__ = ("CONDITION_ATTRIBUTES", "MAX_TREE_DEPTH", "build_tree", "check_document")
+__all__ = (
+    "CONDITION_ATTRIBUTES",
+    "MAX_TREE_DEPTH",
+    "build_tree",
+    "check_document",
+    "registrations_of",
+)
 
 import difflib
 import itertools
 import sys
+import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Final
@@ -21,6 +28,7 @@ from .._context import TreeContext
 from ..blackboard import Blackboard, is_strongly_typed
 from ..convert import convert_from_string, converter_for, parse_number_literal
 from ..errors import LogicError, PortError, ScriptSyntaxError, UnknownNodeError, XMLError
+from ..nodes.actions.test_node import TestNode, TestNodeConfig
 from ..nodes.control_node import ControlNode
 from ..nodes.decorator_node import DecoratorNode
 from ..nodes.decorators.subtree_node import SubTreeNode
@@ -28,22 +36,24 @@ from ..nodes.tree_node import Conditions, NodeConfig, TreeNode
 from ..ports import PortDirection, PortInfo, blackboard_key, is_valid_port_name
 from ..script import parse_script
 from ..status import NodeType
+from ..substitution import SubstitutionRule, best_rule
 from ..tree import SubtreeInfo, Tree
 from .model import Document, NodeElement, TreeDefinition
 
 if TYPE_CHECKING:
     from ..factory import BehaviorTreeFactory, NodeRegistration
 
-#: XML attribute -> the Conditions slot it fills.
+#: XML attribute -> the Conditions slot it fills, in BT.CPP's order (its PreCond, then
+#: PostCond enums): the order write_tree_to_xml writes them in.
 CONDITION_ATTRIBUTES: Final = {
     "_failureIf": "failure_if",
     "_successIf": "success_if",
     "_skipIf": "skip_if",
     "_while": "while_",
-    "_onSuccess": "on_success",
-    "_onFailure": "on_failure",
-    "_post": "post",
     "_onHalted": "on_halted",
+    "_onFailure": "on_failure",
+    "_onSuccess": "on_success",
+    "_post": "post",
 }
 _AUTOREMAP: Final = "_autoremap"
 #: The deepest tree (levels, SubTrees included) the builder accepts.
@@ -62,6 +72,18 @@ _TRUE_WORDS: Final = {
     "FALSE": False,
     "0": False,
 }
+
+
+#: The factory's registrations when each tree was created (BT.CPP ``Tree::manifests``), kept
+#: beside the tree: the node models written with it (``write_tree_to_xml``).
+_REGISTRATIONS: weakref.WeakKeyDictionary[Tree, Mapping[str, NodeRegistration]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def registrations_of(tree: Tree) -> Mapping[str, NodeRegistration]:
+    """The registrations of the factory that created ``tree``, as they were then."""
+    return _REGISTRATIONS.get(tree, {})
 
 
 def _where(element: NodeElement) -> str:
@@ -145,6 +167,7 @@ class _Builder:
         self.uids = itertools.count(1)
         self.subtrees: list[SubtreeInfo] = []
         self.subtree_paths: set[str] = set()
+        self.substitutions = factory.substitution_rules
 
     def build(self, tree_id: str) -> Tree:
         definition = self._definition(tree_id, None)
@@ -160,9 +183,11 @@ class _Builder:
                 node, children = self._subtree(frame)
             else:
                 node = self._node(frame)
+                # A leaf substituted for a control or decorator replaces its whole branch.
+                has_children = isinstance(node, (ControlNode, DecoratorNode))
                 children = [
                     _Frame(child, node, frame.info, frame.prefix, frame.chain, frame.depth + 1)
-                    for child in frame.element.children
+                    for child in (frame.element.children if has_children else ())
                 ]
             frame.info.nodes.append(node)
             if frame.parent is None:
@@ -173,7 +198,9 @@ class _Builder:
         assert root is not None
         _ensure_recursion_limit(deepest)
         self._watch_blackboards()
-        return Tree(root, self.context, self.subtrees)
+        tree = Tree(root, self.context, self.subtrees)
+        _REGISTRATIONS[tree] = self.factory.registrations()
+        return tree
 
     def _watch_blackboards(self) -> None:
         """Writes to the tree's blackboards from outside a tick wake the tree."""
@@ -221,6 +248,7 @@ class _Builder:
         inputs: dict[str, str] = {}
         outputs: dict[str, str] = {}
         others: dict[str, str] = {}
+        scripts: dict[str, str] = {}
         literals: dict[str, object] = {}
         for attribute, value in element.attributes:
             if attribute == "name":
@@ -228,6 +256,7 @@ class _Builder:
             slot = CONDITION_ATTRIBUTES.get(attribute)
             if slot is not None:
                 setattr(conditions, slot, self._script(element, attribute, value))
+                scripts[attribute] = value
                 continue
             if not is_valid_port_name(attribute):
                 others[attribute] = value
@@ -259,12 +288,65 @@ class _Builder:
             uid=uid,
             other_attributes=others,
             manifest_ports=manifest.ports,
+            conditions=scripts,
         )
-        node = self._construct(element, registration, name, config)
+        substitute = self._substitute(element, name, element.node_id, path)
+        if substitute is None:
+            node = self._construct(element, registration, name, config)
+            registration_id = manifest.registration_id
+        else:
+            node, registration_id = self._construct_substitute(element, substitute, name, config)
         for port, literal in literals.items():
             node.set_literal(port, literal)
-        self._install(node, registration.manifest.registration_id, conditions)
+        self._install(node, registration_id, conditions)
         return node
+
+    # -- substitution rules -------------------------------------------------------------------
+    def _substitute(
+        self, element: NodeElement, name: str, registration_id: str, path: str
+    ) -> tuple[str, SubstitutionRule] | None:
+        if not self.substitutions:
+            return None
+        return best_rule(self.substitutions, name, registration_id, path)
+
+    def _construct_substitute(
+        self,
+        element: NodeElement,
+        substitute: tuple[str, SubstitutionRule],
+        name: str,
+        config: NodeConfig,
+    ) -> tuple[TreeNode, str]:
+        """The node a substitution rule builds instead, and its registration ID."""
+        filter_, rule = substitute
+        if isinstance(rule, TestNodeConfig):
+            try:
+                return TestNode(name, config, rule), "TestNode"
+            except ScriptSyntaxError as exc:
+                raise exc.located(f"{_where(element)}, substitution rule [{filter_}]") from None
+            except LogicError as exc:
+                raise XMLError(
+                    f"{element.describe()}, substitution rule [{filter_}]: {exc}",
+                    filename=element.filename,
+                    line=element.line,
+                ) from None
+        registration = self.factory.registration(rule)
+        if registration is None:
+            raise XMLError(
+                f"{element.describe()}: Substituted Node ID [{rule}] not found (substitution "
+                f"rule [{filter_}])",
+                filename=element.filename,
+                line=element.line,
+            )
+        kind = registration.manifest.node_type
+        if kind in (NodeType.CONTROL, NodeType.DECORATOR) and not element.children:
+            raise XMLError(
+                f"{element.describe()}: the substitution rule [{filter_}] builds the "
+                f"{kind.value.lower()} [{rule}], which needs children, in place of a node "
+                "without any",
+                filename=element.filename,
+                line=element.line,
+            )
+        return self._construct(element, registration, name, config), rule
 
     def _construct(
         self,
@@ -367,10 +449,18 @@ class _Builder:
                 f"Recursive behavior tree cycle detected: tree '{subtree_id}' references "
                 f"itself (directly or indirectly): {cycle}"
             )
-        definition = self._definition(subtree_id, element)
         uid = next(self.uids)
         written = element.name
+        # The instance's path (its nodes' prefix) and the SubTree node's own full path differ
+        # when the name is the ID: <SubTree ID="A" name="A"/> is the instance "A" but the
+        # node "A::<uid>", as for any node named like its ID (BT.CPP xml_parsing.cpp).
         path = frame.prefix + (written if written is not None else f"{subtree_id}::{uid}")
+        name = written if written is not None else subtree_id
+        node_path = frame.prefix + name + (f"::{uid}" if name == subtree_id else "")
+        substituted = self._substituted_subtree(frame, name, node_path, uid)
+        if substituted is not None:
+            return substituted, []
+        definition = self._definition(subtree_id, element)
         if path in self.subtree_paths:
             raise element.error(
                 f"Duplicate SubTree path detected: '{path}'. Give each SubTree instance under "
@@ -380,21 +470,24 @@ class _Builder:
         parent_bb = frame.info.blackboard
         child_bb = Blackboard.create(parent_bb)
         conditions = Conditions()
+        scripts: dict[str, str] = {}
         autoremap = False
-        given: set[str] = set()
+        #: The port attributes as written: BT.CPP keeps them as the node's input ports.
+        given: dict[str, str] = {}
         for attribute, value in element.attributes:
             if attribute == "name":
                 continue
             slot = CONDITION_ATTRIBUTES.get(attribute)
             if slot is not None:
                 setattr(conditions, slot, self._script(element, attribute, value))
+                scripts[attribute] = value
             elif attribute == _AUTOREMAP:
                 flag = _TRUE_WORDS.get(value.strip())
                 if flag is None:
                     raise element.error(f'_autoremap="{value}" is not a boolean')
                 autoremap = flag
             elif is_valid_port_name(attribute):
-                given.add(attribute)
+                given[attribute] = value
                 self._remap(element, child_bb, attribute, value)
         for port in self._subtree_ports(subtree_id).values():
             if port.name in given:
@@ -408,8 +501,14 @@ class _Builder:
                     f"mandatory port called [{port.name}], but you are not remapping it"
                 )
         child_bb.enable_autoremap(autoremap)
-        name = written if written is not None else subtree_id
-        config = NodeConfig(parent_bb, enums=self.enums, path=path, uid=uid)
+        config = NodeConfig(
+            parent_bb,
+            input_ports=given,
+            enums=self.enums,
+            path=node_path,
+            uid=uid,
+            conditions=scripts,
+        )
         node = SubTreeNode(name, config, subtree_id)
         self._install(node, "SubTree", conditions)
         info = SubtreeInfo(subtree_id, path, child_bb)
@@ -418,6 +517,37 @@ class _Builder:
             definition.root, node, info, path + "/", (*frame.chain, subtree_id), frame.depth + 1
         )
         return node, [child]
+
+    def _substituted_subtree(
+        self, frame: _Frame, name: str, node_path: str, uid: int
+    ) -> TreeNode | None:
+        """The node a substitution rule builds in place of a SubTree (which is then not
+        expanded), or ``None``."""
+        element = frame.element
+        substitute = self._substitute(element, name, "SubTree", node_path)
+        if substitute is None:
+            return None
+        conditions = Conditions()
+        scripts: dict[str, str] = {}
+        ports: dict[str, str] = {}
+        for attribute, value in element.attributes:
+            slot = CONDITION_ATTRIBUTES.get(attribute)
+            if slot is not None:
+                setattr(conditions, slot, self._script(element, attribute, value))
+                scripts[attribute] = value
+            elif is_valid_port_name(attribute):
+                ports[attribute] = value
+        config = NodeConfig(
+            frame.info.blackboard,
+            input_ports=ports,
+            enums=self.enums,
+            path=node_path,
+            uid=uid,
+            conditions=scripts,
+        )
+        node, registration_id = self._construct_substitute(element, substitute, name, config)
+        self._install(node, registration_id, conditions)
+        return node
 
     def _subtree_ports(self, subtree_id: str) -> dict[str, Any]:
         ports: dict[str, Any] = {}
