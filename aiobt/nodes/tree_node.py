@@ -10,6 +10,7 @@ __all__ = ("Conditions", "NodeConfig", "TreeNode")
 
 import functools
 from collections.abc import Callable, Iterator, Mapping
+from time import perf_counter
 from time import time as _time
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -31,10 +32,17 @@ FAILURE = NodeStatus.FAILURE
 SKIPPED = NodeStatus.SKIPPED
 
 Script = Callable[..., object]
+#: BT.CPP's ``PreTickCallback``: ``fn(node)``; SUCCESS or FAILURE replaces the tick.
+PreTickCallback = Callable[["TreeNode"], "NodeStatus | None"]
+#: BT.CPP's ``PostTickCallback``: ``fn(node, status)``; SUCCESS or FAILURE replaces it.
+PostTickCallback = Callable[["TreeNode", "NodeStatus"], "NodeStatus | None"]
+#: BT.CPP's ``TickMonitorCallback``: ``fn(node, status, seconds the tick() took)``.
+TickMonitorCallback = Callable[["TreeNode", "NodeStatus", float], None]
 
 
 class Conditions:
-    """The compiled pre- and post-condition scripts of one node (absent ones are ``None``)."""
+    """The compiled pre- and post-condition scripts of one node (absent ones are ``None``),
+    and the tick callbacks set on it (``TreeNode.set_pre_tick_function``...)."""
 
     __slots__ = (
         "failure_if",
@@ -42,8 +50,11 @@ class Conditions:
         "on_halted",
         "on_success",
         "post",
+        "post_tick",
+        "pre_tick",
         "skip_if",
         "success_if",
+        "tick_monitor",
         "while_",
     )
 
@@ -56,9 +67,18 @@ class Conditions:
         self.on_failure: Script | None = None
         self.post: Script | None = None
         self.on_halted: Script | None = None
+        self.pre_tick: PreTickCallback | None = None
+        self.post_tick: PostTickCallback | None = None
+        self.tick_monitor: TickMonitorCallback | None = None
 
     def has_any(self) -> bool:
         return any(getattr(self, slot) is not None for slot in self.__slots__)
+
+    @property
+    def ticked_always(self) -> bool:
+        """A RUNNING node with these is never quiet: ``_while`` is evaluated, and the tick
+        callbacks are called, on every tick."""
+        return self.while_ is not None or self.pre_tick is not None or self.post_tick is not None
 
 
 class _Literal:
@@ -234,12 +254,22 @@ class TreeNode:
         assert conditions is not None
         result = self._check_pre_conditions(conditions)
         if result is None:
+            pre_tick = conditions.pre_tick
+            if pre_tick is not None and self.status is not SUCCESS and self.status is not FAILURE:
+                override = pre_tick(self)
+                if override is SUCCESS or override is FAILURE:
+                    result = override  # the real tick() is not called
+        if result is None:
+            monitor = conditions.tick_monitor
+            started = perf_counter() if monitor is not None else 0.0
             try:
                 result = self.tick()
             except NodeExecutionError:
                 raise
             except Exception as exc:
                 raise self._wrap(exc) from exc
+            if monitor is not None:
+                monitor(self, result, perf_counter() - started)
         if result is SUCCESS:
             if conditions.on_success is not None:
                 self._run_script(conditions.on_success)
@@ -250,13 +280,18 @@ class TreeNode:
                 self._run_script(conditions.on_failure)
             if conditions.post is not None:
                 self._run_script(conditions.post)
+        post_tick = conditions.post_tick
+        if post_tick is not None:
+            override = post_tick(self, result)
+            if override is SUCCESS or override is FAILURE:
+                result = override
         if result is SKIPPED:
             self._notify_skipped()
         elif result is not self.status or result is IDLE:
             self.set_status(result)
         if result is RUNNING and self._forwards_quiet:
             child = self._quiet_source()
-            self._quiet = conditions.while_ is None and child is not None and child._quiet
+            self._quiet = not conditions.ticked_always and child is not None and child._quiet
         return result
 
     def _notify_skipped(self) -> None:
@@ -399,7 +434,41 @@ class TreeNode:
         """A RUNNING node may be quiet only without ``_while``: that one is evaluated on
         every tick, so such a node must always be ticked."""
         conditions = self._conditions
-        return conditions is None or conditions.while_ is None
+        return conditions is None or not conditions.ticked_always
+
+    # -- tick callbacks (BT.CPP setPreTickFunction, setPostTickFunction, setTickMonitorCallback)
+    def _callbacks(self) -> Conditions:
+        conditions = self._conditions
+        if conditions is None:
+            conditions = self._conditions = Conditions()
+        return conditions
+
+    def _drop_callbacks_if_empty(self) -> None:
+        conditions = self._conditions
+        if conditions is not None and not conditions.has_any():
+            self._conditions = None
+
+    def set_pre_tick_function(self, callback: PreTickCallback | None) -> None:
+        """Call ``callback(node)`` before each tick of this node that no pre-condition
+        decided, while it is IDLE or RUNNING; a SUCCESS or FAILURE it returns is used
+        instead of calling ``tick()`` (BT.CPP ``setPreTickFunction``). None removes it."""
+        self._callbacks().pre_tick = callback
+        self._wake()  # a quiet node is not ticked: this one must be, and its ancestors
+        self._drop_callbacks_if_empty()
+
+    def set_post_tick_function(self, callback: PostTickCallback | None) -> None:
+        """Call ``callback(node, status)`` after each tick (after the post-conditions); a
+        SUCCESS or FAILURE it returns replaces the status (BT.CPP ``setPostTickFunction``).
+        None removes it."""
+        self._callbacks().post_tick = callback
+        self._wake()
+        self._drop_callbacks_if_empty()
+
+    def set_tick_monitor_callback(self, callback: TickMonitorCallback | None) -> None:
+        """Call ``callback(node, status, seconds)`` after each call of ``tick()``, with the
+        time it took (BT.CPP ``setTickMonitorCallback``). None removes it."""
+        self._callbacks().tick_monitor = callback
+        self._drop_callbacks_if_empty()
 
     def _quiet_source(self) -> TreeNode | None:
         """For ``_forwards_quiet`` nodes: the one child this RUNNING node is waiting on."""
