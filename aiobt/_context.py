@@ -40,6 +40,13 @@ def check_halt_timeout(seconds: object) -> float:
     return float(seconds)
 
 
+class Service(Protocol):
+    """Something that serves while the tree's scope is open (the Groot2 publisher)."""
+
+    async def serve(self) -> None: ...
+    def close(self) -> None: ...
+
+
 class _Wakeable(Protocol):
     def _wake(self) -> None: ...
 
@@ -108,6 +115,8 @@ class TreeContext:
         self._timers_served = False
         #: Timer callbacks due while the runner was busy; its holder fires them.
         self._late_timers: list[Callable[[], None]] = []
+        #: Served while the scope is open, closed with it.
+        self.services: list[Service] = []
         #: Set when the runner becomes free, for those waiting in ``run_exclusive``.
         self._idle: anyio.Event | None = None
 
@@ -117,6 +126,8 @@ class TreeContext:
         self.loop = loop
         self.tasks = create_action_tasks(task_group)
         self._epoch_offset = time.time() - self.now()
+        for service in self.services:
+            task_group.start_soon(service.serve)
 
     def observer_time(self) -> float:
         """The timestamp of a status change: the loop's clock, anchored to the wall clock
@@ -126,7 +137,21 @@ class TreeContext:
             return time.time()
         return offset + self.now()
 
+    def add_service(self, service: Service) -> None:
+        """Serve ``service`` while the scope is open (from now, if it is); close it with
+        the scope."""
+        self.services.append(service)
+        if self.task_group is not None:
+            self.task_group.start_soon(service.serve)
+
+    def remove_service(self, service: Service) -> None:
+        if service in self.services:
+            self.services.remove(service)
+
     def close(self) -> None:
+        for service in list(self.services):
+            service.close()
+        self.services.clear()
         self._epoch_offset = None
         self.task_group = None
         self.tasks = None
