@@ -13,10 +13,13 @@ happened while ticking::
     │   └── ScriptSyntaxError         (also a ValueError) script, column, caret line
     └── ExecutionError                happened while ticking
         ├── NodeExecutionError        node_path, registration_id, node_name; ``from`` the original
-        ├── ScriptError               run-time script error (unknown variable, bad operand type)
+        ├── ScriptError               run-time script error (unknown variable, bad operand type),
+        │                             with the node, attribute, file, line and a caret once located
         ├── BlackboardError           (also a KeyError) missing or empty entry, type lock violated
         ├── HaltTimeoutError          a halted task did not finish within the tree's halt timeout
         └── TreeStateError            lifecycle misuse: ticking outside ``async with tree``
+
+    LoadWarning (a UserWarning)       accepted, but probably not what was meant: file and line
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ __all__ = (
     "BlackboardError",
     "ExecutionError",
     "HaltTimeoutError",
+    "LoadWarning",
     "LogicError",
     "NodeExecutionError",
     "PortError",
@@ -46,6 +50,18 @@ class BehaviorTreeError(Exception):
 
 class LogicError(BehaviorTreeError):
     """The tree, the XML or a registration is wrong; raised when loading or creating a tree."""
+
+
+def _location(filename: str | None, line: int | None, column: int | None = None) -> str:
+    """``File "t.xml", line 3, column 7``, each part only when known ("" when none is)."""
+    where: list[str] = []
+    if filename is not None:
+        where.append(f'File "{filename}"')
+    if line is not None:
+        where.append(f"line {line}")
+    if column is not None:
+        where.append(f"column {column}")
+    return ", ".join(where)
 
 
 class XMLError(LogicError):
@@ -69,14 +85,8 @@ class XMLError(LogicError):
         super().__init__(self._format())
 
     def _format(self) -> str:
-        where: list[str] = []
-        if self.filename is not None:
-            where.append(f'File "{self.filename}"')
-        if self.line is not None:
-            where.append(f"line {self.line}")
-        if self.column is not None:
-            where.append(f"column {self.column}")
-        return f"{', '.join(where)}: {self.message}" if where else self.message
+        where = _location(self.filename, self.line, self.column)
+        return f"{where}: {self.message}" if where else self.message
 
     def __reduce__(self) -> tuple[object, ...]:
         return (_rebuild_xml_error, (self.message, self.filename, self.line, self.column))
@@ -124,6 +134,25 @@ class PortError(LogicError):
     """A port is undeclared, its literal cannot be converted, or two ports clash on a type."""
 
 
+def _script_excerpt(script: str, line: int, column: int | None) -> str:
+    """The script line *line* (at most 200 characters) and, when the column is known, a caret
+    under it: what script errors show after their message."""
+    lines = script.split("\n")
+    src = lines[line - 1] if 1 <= line <= len(lines) else ""
+    if column is None:
+        shown = src if len(src) <= 200 else src[:200]
+        return f"\n    {shown}"
+    shown = src if len(src) <= 200 else src[max(0, column - 100) : column + 100]
+    offset = column - 1 if len(src) <= 200 else min(column - 1, 100)
+    return f"\n    {shown}\n    {' ' * offset}^"
+
+
+def _line_and_column(script: str, pos: int) -> tuple[int, int]:
+    """The 1-based line and column of offset *pos* in *script*."""
+    before = script[:pos]
+    return before.count("\n") + 1, pos - (before.rfind("\n") + 1) + 1
+
+
 class ScriptSyntaxError(LogicError, ValueError):
     """A script does not parse. Also a ``ValueError``.
 
@@ -140,21 +169,14 @@ class ScriptSyntaxError(LogicError, ValueError):
         self.where = where
         self.script = script
         self.pos = max(0, min(pos, len(script)))
-        before = script[: self.pos]
-        self.line = before.count("\n") + 1
-        self.column = self.pos - (before.rfind("\n") + 1) + 1
+        self.line, self.column = _line_and_column(script, self.pos)
         super().__init__(self._format())
 
     def _format(self) -> str:
-        lines = self.script.split("\n")
-        src = lines[self.line - 1] if lines else ""
-        shown = src if len(src) <= 200 else src[max(0, self.column - 100) : self.column + 100]
-        offset = self.column - 1 if len(src) <= 200 else min(self.column - 1, 100)
         prefix = f"{self.where}: " if self.where else ""
         return (
-            f"{prefix}{self.detail} (at line {self.line}, column {self.column})\n"
-            f"    {shown}\n"
-            f"    {' ' * offset}^"
+            f"{prefix}{self.detail} (at line {self.line}, column {self.column})"
+            f"{_script_excerpt(self.script, self.line, self.column)}"
         )
 
     def located(self, where: str) -> ScriptSyntaxError:
@@ -192,7 +214,72 @@ class NodeExecutionError(ExecutionError, RuntimeError):
 
 
 class ScriptError(ExecutionError):
-    """A script failed while running: unknown variable, bad operand type, bad assignment."""
+    """A script failed while running: unknown variable, bad operand type, bad assignment.
+
+    Raised with BT.CPP's message alone; the node that owns the script then locates it
+    (:meth:`locate`), and from then on the message starts with where the script is written
+    (file, line, element and attribute, as load errors do) and ends with the script line and a
+    caret under the operator or name that failed.
+
+    Attributes:
+        detail: the message without the location (BT.CPP's words).
+        where: ``File "t.xml", line 3, <Open name="o"> _skipIf="door"``, or ``None``.
+        script: the script text, or ``None`` before it is located.
+        line, column: 1-based position of the failing operator or name in the script
+            (``None`` when unknown; ``column`` is unknown on Python 3.10, which does not
+            record columns in its code objects).
+    """
+
+    def __init__(
+        self,
+        detail: str,
+        *,
+        where: str | None = None,
+        script: str | None = None,
+        line: int | None = None,
+        column: int | None = None,
+    ) -> None:
+        self.detail = detail
+        self.where = where
+        self.script = script
+        self.line = line
+        self.column = column
+        super().__init__(detail)
+
+    def locate(
+        self, where: str | None, script: str | None, line: int | None, column: int | None
+    ) -> None:
+        """Record where the failing script is written and where in it the error happened."""
+        self.where = where
+        self.script = script
+        self.line = line
+        self.column = column
+
+    def __str__(self) -> str:
+        if self.where is None and self.line is None:
+            return self.detail
+        text = f"{self.where}: {self.detail}" if self.where else self.detail
+        if self.script is None or self.line is None:
+            return text
+        at = f"line {self.line}" + (f", column {self.column}" if self.column is not None else "")
+        return f"{text} (at {at}){_script_excerpt(self.script, self.line, self.column)}"
+
+    def __reduce__(self) -> tuple[object, ...]:
+        return (
+            _rebuild_script_error,
+            (type(self), self.detail, self.where, self.script, self.line, self.column),
+        )
+
+
+def _rebuild_script_error(
+    cls: type[ScriptError],
+    detail: str,
+    where: str | None,
+    script: str | None,
+    line: int | None,
+    column: int | None,
+) -> ScriptError:
+    return cls(detail, where=where, script=script, line=line, column=column)
 
 
 class BlackboardError(ExecutionError, KeyError):
@@ -219,3 +306,31 @@ class HaltTimeoutError(ExecutionError):
 
 class TreeStateError(ExecutionError):
     """The tree was used in a state that does not allow it (e.g. ticking outside its scope)."""
+
+
+class LoadWarning(UserWarning):
+    """A tree file is accepted but something in it is probably not what was meant, or will
+    not load in every BehaviorTree.CPP release (a missing ``BTCPP_format``, a tree ID with a
+    space...). Issued with :func:`warnings.warn`; the message starts with the file and line.
+
+    Attributes:
+        message: the remark without the location.
+        filename: the file (``None`` for text read without a name).
+        line: the 1-based line (``None`` when unknown).
+    """
+
+    def __init__(
+        self, message: str, *, filename: str | None = None, line: int | None = None
+    ) -> None:
+        self.message = message
+        self.filename = filename
+        self.line = line
+        where = _location(filename, line)
+        super().__init__(f"{where}: {message}" if where else message)
+
+    def __reduce__(self) -> tuple[object, ...]:
+        return (_rebuild_load_warning, (self.message, self.filename, self.line))
+
+
+def _rebuild_load_warning(message: str, filename: str | None, line: int | None) -> LoadWarning:
+    return LoadWarning(message, filename=filename, line=line)

@@ -14,14 +14,16 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..blackboard import EMPTY
 from ..convert import convert_from_string, number_to_string
-from ..errors import BlackboardError, LogicError, NodeExecutionError, PortError
+from ..errors import BlackboardError, LogicError, NodeExecutionError, PortError, ScriptError
 from ..ports import PortInfo, PortsList, blackboard_key
-from ..script import to_bool
+from ..script import CompiledScript, to_bool
+from ..script.position import locate_script_error
 from ..status import NodeStatus, NodeType
 
 if TYPE_CHECKING:
     from .._context import StatusCallback, TreeContext
     from ..blackboard import Blackboard
+    from ..xml.model import NodeElement
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
@@ -138,6 +140,9 @@ class TreeNode:
         self.full_path = config.path or name
         self.uid = config.uid
         self.registration_id: str = type(self).__name__
+        #: The XML element the node was built from (None for a node built by hand): where
+        #: its scripts are written, for run-time script errors.
+        self._element: NodeElement | None = None
         self._conditions: Conditions | None = None
         self._observers: list[StatusCallback] = _NO_OBSERVERS
         self._context: TreeContext | None = None
@@ -226,14 +231,14 @@ class TreeNode:
                 raise self._wrap(exc) from exc
         if result is SUCCESS:
             if conditions.on_success is not None:
-                self._run_script(conditions.on_success)
+                self._run_script(conditions.on_success, "_onSuccess")
             if conditions.post is not None:
-                self._run_script(conditions.post)
+                self._run_script(conditions.post, "_post")
         elif result is FAILURE:
             if conditions.on_failure is not None:
-                self._run_script(conditions.on_failure)
+                self._run_script(conditions.on_failure, "_onFailure")
             if conditions.post is not None:
-                self._run_script(conditions.post)
+                self._run_script(conditions.post, "_post")
         if result is SKIPPED:
             if self._idle_when_skipped and self.status is not IDLE:
                 self.reset_status()
@@ -246,29 +251,82 @@ class TreeNode:
 
     def _check_pre_conditions(self, conditions: Conditions) -> NodeStatus | None:
         status = self.status
+        test = self._test
         if status is IDLE:
-            if conditions.failure_if is not None and self._test(conditions.failure_if):
+            if conditions.failure_if is not None and test(conditions.failure_if, "_failureIf"):
                 return FAILURE
-            if conditions.success_if is not None and self._test(conditions.success_if):
+            if conditions.success_if is not None and test(conditions.success_if, "_successIf"):
                 return SUCCESS
-            if conditions.skip_if is not None and self._test(conditions.skip_if):
+            if conditions.skip_if is not None and test(conditions.skip_if, "_skipIf"):
                 return SKIPPED
-            if conditions.while_ is not None and not self._test(conditions.while_):
+            if conditions.while_ is not None and not test(conditions.while_, "_while"):
                 return SKIPPED
         elif (
             status is RUNNING
             and conditions.while_ is not None
-            and not self._test(conditions.while_)
+            and not test(conditions.while_, "_while")
         ):
             self.halt_node()
             return SKIPPED
         return None
 
-    def _test(self, script: Script) -> bool:
-        return to_bool(script(self.config.blackboard, self.config.enums))
+    def _test(self, script: Script, attribute: str) -> bool:
+        """The truth of a pre-condition; an error is this node's, located at ``attribute``."""
+        try:
+            return to_bool(script(self.config.blackboard, self.config.enums))
+        except Exception as exc:
+            raise self._script_failed(exc, script, attribute) from exc
 
-    def _run_script(self, script: Script) -> None:
-        script(self.config.blackboard, self.config.enums)
+    def _run_script(self, script: Script, attribute: str | None = None) -> None:
+        """Run a post-condition (or ``_onHalted``) script. With its ``attribute``, an error is
+        wrapped as this node's and located there; without, it propagates as it is."""
+        if attribute is None:
+            script(self.config.blackboard, self.config.enums)
+            return
+        try:
+            script(self.config.blackboard, self.config.enums)
+        except Exception as exc:
+            raise self._script_failed(exc, script, attribute) from exc
+
+    def _script_failed(self, exc: Exception, script: Script, attribute: str) -> NodeExecutionError:
+        """The error of a condition script, located at its attribute, as this node's.
+
+        BT.CPP 4.10 evaluates the conditions outside the node's own ``try`` and so blames
+        the parent (or nobody, at the root); the node that owns the script is the useful
+        answer (docs/differences.md).
+        """
+        self._locate_script_error(exc, script, attribute)
+        return self._wrap(exc)
+
+    def _attribute_location(self, attribute: str, value: str | None = None) -> str:
+        """``File "t.xml", line 3, <Script> code="..."``: where an attribute is written (the
+        attribute alone for a node built by hand)."""
+        element = self._element
+        if element is not None:
+            return element.attribute_location(attribute, value)
+        return f'{attribute}="{value}"' if value is not None else attribute
+
+    def _locate_script_error(
+        self, exc: BaseException, script: object, attribute: str, value: str | None = None
+    ) -> None:
+        """Point a ``ScriptError`` at the text: the file and line of this node's element,
+        the attribute, and a caret under the failing part of the script.
+
+        For nodes that run scripts of their own (``Script``'s ``code``, ``Precondition``'s
+        ``if``); other exceptions are left alone.
+
+        Args:
+            exc: the exception the script raised.
+            script: the compiled script that ran (``None``: it did not get to run).
+            attribute: the attribute the script was written in.
+            value: the attribute's text to show; default: as written in the XML.
+        """
+        if not isinstance(exc, ScriptError):
+            return
+        compiled = script if isinstance(script, CompiledScript) else None
+        if value is None and self._element is None and compiled is not None:
+            value = compiled.source
+        locate_script_error(exc, compiled, self._attribute_location(attribute, value))
 
     # -- halting ------------------------------------------------------------------------------
     def halt_node(self) -> None:
@@ -289,10 +347,7 @@ class TreeNode:
                 context.defer(lambda: self._run_on_halted(script))
 
     def _run_on_halted(self, script: Script) -> None:
-        try:
-            self._run_script(script)
-        except Exception as exc:
-            raise self._wrap(exc) from exc
+        self._run_script(script, "_onHalted")
 
     # -- status -------------------------------------------------------------------------------
     def set_status(self, status: NodeStatus) -> None:

@@ -19,7 +19,7 @@ chain), with a plain ``dict.get`` on the local storage first.
 
 from __future__ import annotations
 
-__all__ = ("INLINE_LIMIT", "compile_program")
+__all__ = ("INLINE_LIMIT", "compile_program", "offset_code")
 
 import ast
 import bisect
@@ -31,6 +31,7 @@ import weakref
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
+from types import CodeType
 from typing import Any, Final
 
 from aiobt.blackboard import EMPTY
@@ -99,8 +100,8 @@ _filenames = itertools.count(1)
 
 def _annotate(exc: ScriptError, source: str) -> None:
     """Record which script raised (attribute ``script`` and, on 3.11+, a note)."""
-    if getattr(exc, "script", None) is None:
-        exc.script = source  # type: ignore[attr-defined]
+    if exc.script is None:
+        exc.script = source
         add_note = getattr(exc, "add_note", None)
         if add_note is not None:
             add_note(f"in script [{source}]")
@@ -208,8 +209,15 @@ def _not(value: ast.expr) -> ast.expr:
     return ast.UnaryOp(ast.Not(), value)
 
 
-def _locate(nodes: list[ast.stmt], line: int) -> None:
-    """Put every node without a location on ``line`` (iteratively: the tree may be deep)."""
+def _locate(nodes: list[ast.stmt], line: int, column: int = 0) -> None:
+    """Put every node without a location at ``line`` and ``column`` (iteratively: the tree
+    may be deep).
+
+    The location is the script's own: the line of the script and the 0-based column, in that
+    line, of the operator or name the code was generated for. Tracebacks then show the
+    script line, and :func:`aiobt.script.position.error_position` finds the failing operator
+    from the column of the failing instruction.
+    """
     stack: list[ast.AST] = list(nodes)
     pop = stack.pop
     push = stack.append
@@ -219,7 +227,8 @@ def _locate(nodes: list[ast.stmt], line: int) -> None:
             if hasattr(node, "lineno"):
                 continue  # located already, with everything below it
             node.lineno = node.end_lineno = line  # type: ignore[attr-defined]
-            node.col_offset = node.end_col_offset = 0  # type: ignore[attr-defined]
+            node.col_offset = column  # type: ignore[attr-defined]
+            node.end_col_offset = column + 1  # type: ignore[attr-defined]
         for field in node._fields:
             value = getattr(node, field, None)
             if isinstance(value, list):
@@ -271,9 +280,11 @@ def _bool_ref(value: _Val, own: str) -> ast.expr | None:
 
 
 class _Compiler:
-    def __init__(self, program: Program, *, inline: bool) -> None:
+    def __init__(self, program: Program, *, inline: bool, offset_lines: bool = False) -> None:
         self._program = program
         self._inline = inline
+        #: Locate code at line ``offset + 1`` instead of (line, column): see ``offset_code``.
+        self._offset_lines = offset_lines
         self._body: list[ast.stmt] = []
         self._free: list[str] = []
         self._ntemp = 0
@@ -294,6 +305,8 @@ class _Compiler:
         #: An enum check was emitted (so an enum-free variant is worth having).
         self._enum_checks = False
         self._line_starts = [0] + [i + 1 for i, c in enumerate(program.source) if c == "\n"]
+        #: The script offset of the node being compiled: where emitted code is located.
+        self._pos = 0
 
     # -- plumbing ----------------------------------------------------------------------------
 
@@ -310,7 +323,22 @@ class _Compiler:
                 value.name, value.value = None, _RELEASED  # must not be used again
 
     def _emit(self, *stmts: ast.stmt) -> None:
+        if self._offset_lines:
+            _locate(list(stmts), self._pos + 1)
+        else:
+            line = self._line_of(self._pos)
+            _locate(list(stmts), line, self._pos - self._line_starts[line - 1])
         self._body.extend(stmts)
+
+    @contextmanager
+    def _at(self, pos: int) -> Iterator[None]:
+        """Code emitted inside is located at script offset ``pos``."""
+        saved = self._pos
+        self._pos = pos
+        try:
+            yield
+        finally:
+            self._pos = saved
 
     @contextmanager
     def _block(self, into: list[ast.stmt]) -> Iterator[None]:
@@ -388,37 +416,44 @@ class _Compiler:
         statements = self._program.statements
         body = self._body
         for index, statement in enumerate(statements):
-            start = len(body)
-            last = index == len(statements) - 1
-            if isinstance(statement, Assign):
-                entry = self._assignment(statement)
-                if last:
-                    result: ast.expr = _attr(entry, "value") if entry else _const(None)
-                    self._emit(ast.Return(result))
-            else:
-                value = self._expr(statement)
-                if last:
-                    ref = value.ref()
-                    previous = body[-1] if len(body) > start else None
-                    if (
-                        value.name is not None
-                        and isinstance(previous, ast.Assign)
-                        and isinstance(previous.targets[0], ast.Name)
-                        and previous.targets[0].id == value.name
-                    ):
-                        # ``_v = <expr>; return _v``: return the expression itself.
-                        body.pop()
-                        ref = previous.value
-                    if value.kind == _BOOL:
-                        ref = ast.IfExp(ref, _const(1.0), _const(0.0))
-                    self._emit(ast.Return(ref))
-                self._release(value)
-            _locate(body[start:], self._line_of(statement.pos))
+            with self._at(statement.pos):
+                self._statement(statement, index == len(statements) - 1)
         return body
+
+    def _statement(self, statement: Expr, last: bool) -> None:
+        body = self._body
+        start = len(body)
+        if isinstance(statement, Assign):
+            entry = self._assignment(statement)
+            if last:
+                result: ast.expr = _attr(entry, "value") if entry else _const(None)
+                self._emit(ast.Return(result))
+            return
+        value = self._expr(statement)
+        if last:
+            ref = value.ref()
+            previous = body[-1] if len(body) > start else None
+            if (
+                value.name is not None
+                and isinstance(previous, ast.Assign)
+                and isinstance(previous.targets[0], ast.Name)
+                and previous.targets[0].id == value.name
+            ):
+                # ``_v = <expr>; return _v``: return the expression itself.
+                body.pop()
+                ref = previous.value
+            if value.kind == _BOOL:
+                ref = ast.IfExp(ref, _const(1.0), _const(0.0))
+            self._emit(ast.Return(ref))
+        self._release(value)
 
     # -- expressions -------------------------------------------------------------------------
 
     def _expr(self, node: Expr) -> _Val:
+        with self._at(node.pos):
+            return self._expr_here(node)
+
+    def _expr_here(self, node: Expr) -> _Val:
         if isinstance(node, Literal):
             value = node.value
             if isinstance(value, str):
@@ -571,7 +606,8 @@ class _Compiler:
         accumulator = self._expr(current)
         for binary in reversed(spine):
             right = self._expr(binary.right)
-            accumulator = self._binary(binary.op, accumulator, right)
+            with self._at(binary.pos):
+                accumulator = self._binary(binary.op, accumulator, right)
         return accumulator
 
     def _binary(self, op: str, left: _Val, right: _Val) -> _Val:
@@ -967,21 +1003,43 @@ def _short(source: str) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+def _compile_module(program: Program, filename: str, *, offset_lines: bool) -> CodeType:
+    size = sum(1 for statement in program.statements for _ in iter_nodes(statement))
+    compiler = _Compiler(program, inline=size <= INLINE_LIMIT, offset_lines=offset_lines)
+    return compile(compiler.compile(), filename, "exec", dont_inherit=True)
+
+
+def offset_code(program: Program) -> CodeType | None:
+    """The code of ``program``'s function compiled again with every instruction at line
+    ``offset + 1``, ``offset`` being the script offset of the operator or name it belongs to.
+
+    For Python 3.10, whose code objects keep lines but no columns: the same AST compiles to
+    the same instructions, so an instruction offset of the real function maps, through this
+    code's line table, to the script offset. ``None`` if it cannot be compiled.
+    """
+    try:
+        module = _compile_module(program, "<aiobt script offsets>", offset_lines=True)
+    except (RecursionError, SyntaxError, MemoryError, ValueError):
+        return None
+    for constant in module.co_consts:
+        if isinstance(constant, CodeType) and constant.co_name == _FUNCTION_NAME:
+            return constant
+    return None
+
+
 def compile_program(program: Program) -> Callable[..., Any]:
     """The Python function that evaluates ``program``: ``fn(bb, enums=None) -> value``.
 
     Raises:
         ScriptSyntaxError: the script is too large or complex for Python to compile.
     """
-    size = sum(1 for statement in program.statements for _ in iter_nodes(statement))
     filename = f"<aiobt script #{next(_filenames)}>"
     # Large scripts build hundreds of thousands of AST nodes: the cyclic GC would rescan them
     # over and over while they are built, for nothing (they hold no cycles).
     collecting = gc.isenabled()
     gc.disable()
     try:
-        module = _Compiler(program, inline=size <= INLINE_LIMIT).compile()
-        code = compile(module, filename, "exec", dont_inherit=True)
+        code = _compile_module(program, filename, offset_lines=False)
     except (RecursionError, SyntaxError, MemoryError, ValueError) as exc:
         raise ScriptSyntaxError(
             f"Script too complex to compile ({type(exc).__name__}: {exc})", program.source, 0

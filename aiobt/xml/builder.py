@@ -265,7 +265,7 @@ class _Builder:
         node = self._construct(element, registration, name, config)
         for port, literal in literals.items():
             node.set_literal(port, literal)
-        self._install(node, registration.manifest.registration_id, conditions)
+        self._install(node, element, registration.manifest.registration_id, conditions)
         return node
 
     def _construct(
@@ -292,8 +292,15 @@ class _Builder:
             )
         return node
 
-    def _install(self, node: TreeNode, registration_id: str, conditions: Conditions) -> None:
+    def _install(
+        self,
+        node: TreeNode,
+        element: NodeElement,
+        registration_id: str,
+        conditions: Conditions,
+    ) -> None:
         node.registration_id = registration_id
+        node._element = element
         node._context = self.context
         node._observers = self.context.observers
         node._conditions = conditions if conditions.has_any() else None
@@ -302,9 +309,7 @@ class _Builder:
         try:
             return parse_script(code)
         except ScriptSyntaxError as exc:
-            raise exc.located(
-                f'{element.location}, {element.describe()} {attribute}="{code}"'
-            ) from None
+            raise exc.located(element.attribute_location(attribute, code)) from None
 
     def _bind_port(
         self,
@@ -408,7 +413,7 @@ class _Builder:
         name = written if written is not None else subtree_id
         config = NodeConfig(parent_bb, enums=self.enums, path=path, uid=uid)
         node = SubTreeNode(name, config, subtree_id)
-        self._install(node, "SubTree", conditions)
+        self._install(node, element, "SubTree", conditions)
         info = SubtreeInfo(subtree_id, path, child_bb)
         self.subtrees.append(info)
         child = _Frame(

@@ -137,6 +137,19 @@ class NodeElement:
             parts.append(f'name="{written}"')
         return f"<{' '.join(parts)}>"
 
+    def attribute_location(self, attribute: str, value: str | None = None) -> str:
+        """Where an attribute is written, as script errors say it:
+        ``File "x.xml", line 12, <Open name="o"> _skipIf="door"``.
+
+        Args:
+            attribute: the attribute's name.
+            value: the text to show; default: the attribute's value in this element.
+        """
+        if value is None:
+            value = self.get(attribute)
+        written = f'{attribute}="{value}"' if value is not None else attribute
+        return f"{self.location}, {self.describe()} {written}"
+
     def error(self, message: str) -> XMLError:
         """An :class:`~aiobt.errors.XMLError` located at this element (to ``raise``)."""
         return XMLError(message, filename=self.filename, line=self.line)

@@ -151,7 +151,7 @@ def test_a_script_error_is_not_a_syntax_error() -> None:
     script = parse_script("a + 1")  # unknown names are found when the script runs
     with pytest.raises(ScriptError) as info:
         script(Blackboard.create())
-    assert not isinstance(info.value, ScriptSyntaxError)
+    assert type(info.value) is ScriptError
 
 
 class TestSyntaxErrorMessages:

@@ -75,9 +75,15 @@ class ScriptCode:
             ScriptSyntaxError: the new code does not parse.
         """
         if self.dynamic:
-            text = self._read(ScriptError)
-            if text != self._text:
-                self._load(text)
+            try:
+                text = self._read(ScriptError)
+                if text != self._text:
+                    self._load(text)
+            except ScriptError as exc:
+                self._node._locate_script_error(exc, None, CODE)
+                raise
+            except ScriptSyntaxError as exc:
+                raise exc.located(self._node._attribute_location(CODE)) from None
         return self.script
 
     def _read(self, error: type[LogicError] | type[ScriptError]) -> str:

@@ -6,6 +6,7 @@ __all__ = ("ScriptNode",)
 
 from typing import ClassVar
 
+from ...errors import ScriptError
 from ...ports import PortsList, input_port
 from ...status import NodeStatus
 from ..leaf import SyncActionNode
@@ -57,5 +58,9 @@ class ScriptNode(SyncActionNode):
         script = code.current() if code.dynamic else code.script
         if script is not None:
             config = self.config
-            script(config.blackboard, config.enums)
+            try:
+                script(config.blackboard, config.enums)
+            except ScriptError as exc:
+                self._locate_script_error(exc, script, CODE)
+                raise
         return SUCCESS

@@ -7,6 +7,7 @@ __all__ = ("ScriptCondition",)
 
 from typing import ClassVar
 
+from ...errors import ScriptError
 from ...ports import PortsList, input_port
 from ...script import to_bool
 from ...status import NodeStatus
@@ -66,4 +67,8 @@ class ScriptCondition(ConditionNode):
         # Invariant: allow_empty=False, so a ScriptCode always holds a script here.
         assert script is not None, "this is a bug in aiobt, please report it"
         config = self.config
-        return SUCCESS if to_bool(script(config.blackboard, config.enums)) else FAILURE
+        try:
+            return SUCCESS if to_bool(script(config.blackboard, config.enums)) else FAILURE
+        except ScriptError as exc:
+            self._locate_script_error(exc, script, CODE)
+            raise

@@ -8,7 +8,7 @@ from collections.abc import Callable
 from typing import ClassVar, Final
 
 from ...convert import convert_from_string
-from ...errors import BlackboardError, LogicError
+from ...errors import BlackboardError, LogicError, ScriptError, ScriptSyntaxError
 from ...ports import PortsList, blackboard_key, input_port
 from ...script import parse_script, to_bool
 from ...status import NodeStatus
@@ -117,14 +117,23 @@ class PreconditionNode(DecoratorNode):
         if self._if_key is not None:
             text = self._read_if(BlackboardError)
             if text != self._if_text:
-                self._script = parse_script(text)
+                try:
+                    self._script = parse_script(text)
+                except ScriptSyntaxError as exc:
+                    raise exc.located(self._attribute_location(IF)) from None
                 self._if_text = text
         else_status = self._else
         if else_status is None:
             else_status = self._read_else()
         config = self.config
         child = self.child
-        if not to_bool(self._script(config.blackboard, config.enums)):
+        script = self._script
+        try:
+            passed = to_bool(script(config.blackboard, config.enums))
+        except ScriptError as exc:
+            self._locate_script_error(exc, script, IF)
+            raise
+        if not passed:
             if child.status is RUNNING:
                 self.reset_child()  # halts it: cleanup, then its _onHalted
             if else_status is IDLE:
