@@ -142,9 +142,8 @@ def _script_excerpt(script: str, line: int, column: int | None) -> str:
     if column is None:
         shown = src if len(src) <= 200 else src[:200]
         return f"\n    {shown}"
-    shown = src if len(src) <= 200 else src[max(0, column - 100) : column + 100]
-    offset = column - 1 if len(src) <= 200 else min(column - 1, 100)
-    return f"\n    {shown}\n    {' ' * offset}^"
+    start = 0 if len(src) <= 200 else max(0, column - 1 - 100)
+    return f"\n    {src[start : start + 200]}\n    {' ' * (column - 1 - start)}^"
 
 
 def _line_and_column(script: str, pos: int) -> tuple[int, int]:
