@@ -13,6 +13,7 @@ from .errors import BehaviorTreeError as BehaviorTreeError
 from .errors import BlackboardError as BlackboardError
 from .errors import ExecutionError as ExecutionError
 from .errors import HaltTimeoutError as HaltTimeoutError
+from .errors import LoadWarning as LoadWarning
 from .errors import LogicError as LogicError
 from .errors import NodeExecutionError as NodeExecutionError
 from .errors import PortError as PortError
@@ -58,6 +59,7 @@ __all__ = (
     "Entry",
     "ExecutionError",
     "HaltTimeoutError",
+    "LoadWarning",
     "LogicError",
     "NodeConfig",
     "NodeExecutionError",

@@ -7,6 +7,8 @@ __all__ = ("BehaviorTreeFactory", "NodeManifest", "NodeRegistration")
 
 import enum
 import inspect
+import warnings
+from collections import OrderedDict
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,7 +21,7 @@ from .nodes.leaf import SimpleActionNode, SimpleConditionNode
 from .nodes.tree_node import NodeConfig, TreeNode
 from .ports import PortInfo, validate_port_name
 from .status import NodeType
-from .xml.model import Document, TreeDefinition
+from .xml.model import Document, PortModel, TreeDefinition
 from .xml.reader import ReaderLimits, read_file, read_text
 
 if TYPE_CHECKING:
@@ -31,6 +33,13 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 #: Seconds a halted task gets to finish its cleanup before HaltTimeoutError.
 DEFAULT_HALT_TIMEOUT = 5.0
+
+#: How many parsed documents ``create_tree_from_text`` keeps, keyed by their text, so that a
+#: service creating a tree per request from the same few texts parses each once.
+DOCUMENT_CACHE_SIZE = 64
+#: Texts longer than this (in characters) are parsed on every call, never cached: the cache
+#: must stay small whatever the callers send.
+CACHEABLE_TEXT = 64 * 1024
 
 
 @dataclass(frozen=True)
@@ -95,7 +104,15 @@ class BehaviorTreeFactory:
         self._registrations: dict[str, NodeRegistration] = {}
         self._enums: dict[str, int] = {}
         self._trees: dict[str, TreeDefinition] = {}
-        self._documents: list[Document] = []
+        # What the registered documents contribute besides their trees, merged as they are
+        # loaded: the documents themselves are not kept (a service that creates a tree per
+        # request must not accumulate them).
+        #: The ``main_tree_to_execute`` of the first document that named one.
+        self._main_tree: str | None = None
+        #: ``<TreeNodesModel>`` SubTree ports by tree ID (a later port of the same name wins).
+        self._subtree_models: dict[str, dict[str, PortModel]] = {}
+        #: (text, limits) -> its parsed document, least recently used first.
+        self._parsed: OrderedDict[tuple[str, ReaderLimits], Document] = OrderedDict()
         for registration_id, node_class in BUILTIN_NODES.items():
             self._register(
                 registration_id, node_class, node_class, node_class.provided_ports(), builtin=True
@@ -279,20 +296,54 @@ class BehaviorTreeFactory:
 
     # -- tree definitions ---------------------------------------------------------------------
     def register_behavior_tree_from_text(self, xml: str) -> None:
-        """Load every ``<BehaviorTree>`` of a document (and of its includes)."""
-        self._add_document(read_text(xml, limits=self.reader_limits))
+        """Load every ``<BehaviorTree>`` of a document (and of its includes).
+
+        A tree ID registered before is replaced. The document's remarks (a missing
+        ``BTCPP_format``...) are issued as :class:`~aiobt.errors.LoadWarning`.
+        """
+        self._add_document(self._read_text(xml), stacklevel=3)
 
     def register_behavior_tree_from_file(self, path: str | Path) -> None:
         """Load every ``<BehaviorTree>`` of a file; includes are relative to it."""
-        self._add_document(read_file(path, limits=self.reader_limits))
+        self._add_document(read_file(path, limits=self.reader_limits), stacklevel=3)
 
-    def _add_document(self, document: Document) -> None:
+    def _read_text(self, xml: str) -> Document:
+        """The document of *xml*, from the cache when the same text was read before.
+
+        Only self-contained texts are cached: one with ``<include>`` reads files, which may
+        change, relative to the working directory, which may change too.
+        """
+        key = (xml, self.reader_limits)
+        cacheable = len(xml) <= CACHEABLE_TEXT
+        if cacheable:
+            document = self._parsed.get(key)
+            if document is not None:
+                self._parsed.move_to_end(key)
+                return document
+        document = read_text(xml, limits=self.reader_limits)
+        if cacheable and not document.included_files:
+            self._parsed[key] = document
+            if len(self._parsed) > DOCUMENT_CACHE_SIZE:
+                self._parsed.popitem(last=False)
+        return document
+
+    def _add_document(self, document: Document, *, stacklevel: int) -> None:
+        """Register the trees of *document*; ``stacklevel`` is that of the user's call, as
+        seen from here, for the warnings."""
         from .xml.builder import check_document
 
         check_document(self, document)
+        for warning in document.warnings:
+            warnings.warn(warning, stacklevel=stacklevel)
         for definition in document.trees:
             self._trees[definition.tree_id] = definition
-        self._documents.append(document)
+        if self._main_tree is None:
+            self._main_tree = document.main_tree_to_execute
+        for model in document.node_models:
+            if model.kind == "SubTree":
+                ports = self._subtree_models.setdefault(model.node_id, {})
+                for port in model.ports:
+                    ports[port.name] = port
 
     def registered_behavior_trees(self) -> list[str]:
         return list(self._trees)
@@ -300,9 +351,15 @@ class BehaviorTreeFactory:
     def tree_definition(self, tree_id: str) -> TreeDefinition | None:
         return self._trees.get(tree_id)
 
+    def subtree_ports(self, tree_id: str) -> Mapping[str, PortModel]:
+        """The ports the registered ``<TreeNodesModel>`` sections declare for
+        ``<SubTree ID="tree_id">``, merged in load order (empty when none does)."""
+        return self._subtree_models.get(tree_id, {})
+
     def clear_registered_behavior_trees(self) -> None:
         self._trees.clear()
-        self._documents.clear()
+        self._main_tree = None
+        self._subtree_models.clear()
 
     # -- tree creation ------------------------------------------------------------------------
     def create_tree(self, tree_id: str | None = None, blackboard: Blackboard | None = None) -> Tree:
@@ -315,8 +372,13 @@ class BehaviorTreeFactory:
         return build_tree(self, tree_id, blackboard)
 
     def create_tree_from_text(self, xml: str, blackboard: Blackboard | None = None) -> Tree:
-        """Register the trees of ``xml`` and create its main tree."""
-        return self._create_from_document(read_text(xml, limits=self.reader_limits), blackboard)
+        """Register the trees of ``xml`` and create its main tree.
+
+        Calling it again and again (a tree per request) keeps nothing per call: the trees of
+        the text replace their earlier registration, and a small cache (``DOCUMENT_CACHE_SIZE``
+        texts) saves parsing the same text again.
+        """
+        return self._create_from_document(self._read_text(xml), blackboard)
 
     def create_tree_from_file(self, path: str | Path, blackboard: Blackboard | None = None) -> Tree:
         """Register the trees of a file and create its main tree."""
@@ -324,7 +386,7 @@ class BehaviorTreeFactory:
 
     def _create_from_document(self, document: Document, blackboard: Blackboard | None) -> Tree:
         before = set(self._trees)
-        self._add_document(document)
+        self._add_document(document, stacklevel=4)
         main = document.main_tree_to_execute
         if main is None and len(document.trees) == 1:
             main = document.trees[0].tree_id
@@ -337,9 +399,8 @@ class BehaviorTreeFactory:
         return self.create_tree(main, blackboard)
 
     def _default_main_tree(self) -> str:
-        for document in self._documents:
-            if document.main_tree_to_execute is not None:
-                return document.main_tree_to_execute
+        if self._main_tree is not None:
+            return self._main_tree
         if len(self._trees) == 1:
             return next(iter(self._trees))
         raise LogicError(

@@ -398,7 +398,7 @@ class _Builder:
             elif is_valid_port_name(attribute):
                 given.add(attribute)
                 self._remap(child_bb, attribute, value)
-        for port in self._subtree_ports(subtree_id).values():
+        for port in self.factory.subtree_ports(subtree_id).values():
             if port.name in given:
                 continue
             if port.default is not None:
@@ -420,12 +420,6 @@ class _Builder:
             definition.root, node, info, path + "/", (*frame.chain, subtree_id), frame.depth + 1
         )
         return node, [child]
-
-    def _subtree_ports(self, subtree_id: str) -> dict[str, Any]:
-        ports: dict[str, Any] = {}
-        for document in self.factory._documents:
-            ports.update(document.subtree_ports(subtree_id))
-        return ports
 
     @staticmethod
     def _remap(child_bb: Blackboard, port: str, value: str) -> None:

@@ -35,7 +35,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Final, Literal
 
-from aiobt.errors import XMLError
+from aiobt.errors import LoadWarning, XMLError
 
 #: The tags of the explicit notation ``<Action ID="OpenDoor"/>``: the tag names the family,
 #: the ``ID`` attribute the registration ID. ``SubTree`` is handled apart (see ``SUBTREE_TAG``).
@@ -260,8 +260,10 @@ class Document:
         filename: the top document's file (``None`` for text without a filename).
         line: the line of the top document's ``<root>``.
         btcpp_format: the top document's ``BTCPP_format`` attribute (``"4"``) or ``None``.
-        warnings: non-fatal remarks, each starting with its location (e.g. a missing
-            ``BTCPP_format``, an ignored unknown element under ``<root>``).
+        warnings: non-fatal remarks, each a :class:`~aiobt.errors.LoadWarning` naming its
+            file and line (e.g. a missing ``BTCPP_format``, an ignored unknown element under
+            ``<root>``); the factory issues them with :func:`warnings.warn` when it loads the
+            document.
         included_files: the files read through ``<include>``, in the order they were read
             (each once, as shown in messages).
     """
@@ -272,7 +274,7 @@ class Document:
     filename: str | None
     line: int = 1
     btcpp_format: str | None = None
-    warnings: tuple[str, ...] = ()
+    warnings: tuple[LoadWarning, ...] = ()
     included_files: tuple[str, ...] = ()
 
     def tree(self, tree_id: str) -> TreeDefinition | None:

@@ -46,7 +46,7 @@ from typing import Final, TypeAlias
 
 from lxml import etree
 
-from aiobt.errors import XMLError
+from aiobt.errors import LoadWarning, XMLError
 from aiobt.xml.model import (
     EXPLICIT_TAGS,
     SUBTREE_TAG,
@@ -416,7 +416,7 @@ class _Parsed:
     includes: list[_Include] = field(default_factory=list)
     trees: list[_PendingTree] = field(default_factory=list)
     models: list[NodeModel] = field(default_factory=list)
-    warnings: list[str] = field(default_factory=list)
+    warnings: list[LoadWarning] = field(default_factory=list)
 
 
 @dataclass(slots=True)
@@ -576,7 +576,9 @@ class _Reader:
             main_tree=root.get(_MAIN_TREE_ATTR),
         )
         if btcpp_format is None:
-            parsed.warnings.append(f"{_where(filename, root_line)}: {_MISSING_FORMAT_WARNING}")
+            parsed.warnings.append(
+                LoadWarning(_MISSING_FORMAT_WARNING, filename=filename, line=root_line)
+            )
         elif btcpp_format != _SUPPORTED_FORMAT:
             raise XMLError(
                 f'Unsupported BTCPP_format="{btcpp_format}": aiobt reads only format '
@@ -614,8 +616,12 @@ class _Reader:
                 parsed.models.extend(self._read_models(element, filename, line_of))
             else:
                 parsed.warnings.append(
-                    f"{_where(filename, line)}: ignoring <{name}>: only <include>, "
-                    "<BehaviorTree> and <TreeNodesModel> are read under <root>"
+                    LoadWarning(
+                        f"ignoring <{name}>: only <include>, <BehaviorTree> and "
+                        "<TreeNodesModel> are read under <root>",
+                        filename=filename,
+                        line=line,
+                    )
                 )
         return parsed
 
@@ -872,7 +878,7 @@ class _Reader:
         stack: list[_Frame] = [_Frame(parsed=first, site=None)]
         trees: dict[str, TreeDefinition] = {}
         models: list[NodeModel] = []
-        warnings: list[str] = []
+        warnings: list[LoadWarning] = []
         while stack:
             frame = stack[-1]
             parsed = frame.parsed

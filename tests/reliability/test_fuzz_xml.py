@@ -13,6 +13,7 @@ backends (generation is most of the cost). ``DEFAULT_EXAMPLES`` fixed examples b
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import anyio
@@ -44,6 +45,16 @@ async def _load_and_run(xml: str, ticks: int, window: float | None) -> str:
 
 
 def check_document(xml: str, drive: tuple[int, float | None]) -> None:
+    # A corrupted document may lose its BTCPP_format: the only warnings allowed are aiobt's.
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        _check_document(xml, drive)
+    for warning in caught:
+        assert issubclass(warning.category, aiobt.LoadWarning), warning
+        assert str(warning.message).startswith("line "), warning
+
+
+def _check_document(xml: str, drive: tuple[int, float | None]) -> None:
     try:
         aiobt.BehaviorTreeFactory().create_tree_from_text(xml)
     except Exception as error:

@@ -17,7 +17,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from aiobt.errors import XMLError
+from aiobt.errors import LoadWarning, XMLError
 from aiobt.xml import (
     DEFAULT_LIMITS,
     Document,
@@ -358,19 +358,21 @@ class TestTrees:
         doc = read_file(DATA / "valid" / "no_format.xml")
         assert doc.btcpp_format is None
         (warning,) = doc.warnings
-        assert warning.endswith(
-            "line 1: The first tag of the XML (<root>) should contain the attribute "
-            '[BTCPP_format="4"]'
+        assert isinstance(warning, LoadWarning)
+        assert str(warning) == (
+            f'File "{DATA / "valid" / "no_format.xml"}", line 1: The first tag of the XML '
+            '(<root>) should contain the attribute [BTCPP_format="4"]'
         )
+        assert (warning.filename, warning.line) == (str(DATA / "valid" / "no_format.xml"), 1)
         assert doc.tree_ids == ("T",)
 
     def test_unknown_top_level_elements_are_ignored_with_a_warning(self) -> None:
         doc = read_text(wrap('<Foo/>\n<BehaviorTree ID="T"><A/></BehaviorTree>'), filename="f")
         assert doc.tree_ids == ("T",)
-        assert doc.warnings == (
+        assert [str(warning) for warning in doc.warnings] == [
             'File "f", line 1: ignoring <Foo>: only <include>, <BehaviorTree> and '
             "<TreeNodesModel> are read under <root>",
-        )
+        ]
 
     def test_root_line(self) -> None:
         assert read_text('<?xml version="1.0"?>\n\n<root BTCPP_format="4"/>').line == 3
