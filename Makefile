@@ -25,7 +25,8 @@ pytest: $(STAMP)
 	$(PY) -m pytest -q
 
 conformance: $(STAMP)
-	$(PY) ../shared/conformance/run_aiobt.py
+	$(PY) tests/conformance/run_aiobt.py --backend asyncio
+	$(PY) tests/conformance/run_aiobt.py --backend trio
 
 demo: $(STAMP)
 	$(PY) examples/demo.py

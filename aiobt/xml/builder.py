@@ -24,10 +24,12 @@ from ..convert import convert_from_string, converter_for
 from ..errors import LogicError, PortError, ScriptSyntaxError, UnknownNodeError, XMLError
 from ..nodes.control_node import ControlNode
 from ..nodes.decorator_node import DecoratorNode
+from ..nodes.builtins import REQUIRED_PORTS
 from ..nodes.decorators.subtree_node import SubTreeNode
 from ..nodes.tree_node import Conditions, NodeConfig, TreeNode
 from ..ports import PortDirection, PortInfo, blackboard_key, is_valid_port_name
 from ..script import parse_script
+from ..script.lint import check_condition
 from ..status import NodeType
 from ..tree import SubtreeInfo, Tree
 from .model import Document, NodeElement, TreeDefinition
@@ -46,6 +48,8 @@ CONDITION_ATTRIBUTES: Final = {
     "_post": "post",
     "_onHalted": "on_halted",
 }
+#: The attributes whose script is a test: its value must not be an assignment.
+PRE_CONDITIONS: Final = frozenset({"_failureIf", "_successIf", "_skipIf", "_while"})
 _AUTOREMAP: Final = "_autoremap"
 #: The deepest tree (levels, SubTrees included) the builder accepts.
 MAX_TREE_DEPTH: Final = 5000
@@ -263,6 +267,8 @@ class _Builder:
             other_attributes=others,
         )
         node = self._construct(element, registration, name, config)
+        if registration.builtin:
+            _check_required_ports(element, manifest.registration_id, inputs)
         for port, literal in literals.items():
             node.set_literal(port, literal)
         self._install(node, element, registration.manifest.registration_id, conditions)
@@ -307,7 +313,10 @@ class _Builder:
 
     def _script(self, element: NodeElement, attribute: str, code: str) -> Any:
         try:
-            return parse_script(code)
+            script = parse_script(code)
+            if attribute in PRE_CONDITIONS:
+                check_condition(script.program)
+            return script
         except ScriptSyntaxError as exc:
             raise exc.located(element.attribute_location(attribute, code)) from None
 
@@ -438,6 +447,20 @@ def _subtree_literal(text: str) -> object:
     if _REAL.fullmatch(text):
         return float(text)
     return text
+
+
+def _check_required_ports(
+    element: NodeElement, registration_id: str, inputs: Mapping[str, str]
+) -> None:
+    """A built-in missing a port it cannot tick without is refused when the tree is created
+    (BT.CPP loads it and fails on every tick); checked after the node's own constructor, so
+    the nodes that check their ports themselves keep their messages."""
+    for port in REQUIRED_PORTS.get(registration_id, ()):
+        if port not in inputs:
+            raise element.error(
+                f"{element.describe()}: Missing required port [{port}] in {registration_id}: "
+                f'it has no default value (write {port}="...")'
+            )
 
 
 def _ensure_recursion_limit(depth: int) -> None:

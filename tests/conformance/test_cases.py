@@ -1,24 +1,34 @@
-"""The conformance cases recorded from BehaviorTree.CPP (``../shared/conformance/cases``), run
-through aiobt's public API by the shared runner, on asyncio and on trio.
+"""The conformance cases recorded from BehaviorTree.CPP (``tests/conformance/cases``, see
+``README.md`` there), run through aiobt's public API by ``run_aiobt.py``, on asyncio and on
+trio.
 
 A case is checked against ``expect_aiobt`` (a deliberate difference, see docs/differences.md),
 else ``expect_v410``, else ``expect``. Transitions are compared too (``--strict-transitions``)
 except where the runner's scripted leaves cannot reproduce BT.CPP's own leaf types; those cases
 are listed in ``LEAF_KIND_TRANSITIONS`` with the reason.
+
+The corpus is part of the repository: a missing or incomplete one fails the collection,
+it is never skipped.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
-from types import ModuleType
 from typing import Any, Final
 
 import pytest
 
-SHARED: Final = Path(__file__).resolve().parents[2].parent / "shared" / "conformance"
-CASES: Final = sorted((SHARED / "cases").glob("*.json")) if SHARED.is_dir() else []
+from tests.conformance import run_aiobt
+
+CASES: Final = sorted(run_aiobt.CASES_DIR.glob("*.json"))
+#: The number of cases vendored: fewer means files went missing.
+CORPUS_SIZE: Final = 132
+if len(CASES) < CORPUS_SIZE:
+    raise pytest.UsageError(
+        f"the conformance corpus is incomplete: {len(CASES)} cases in {run_aiobt.CASES_DIR}, "
+        f"expected {CORPUS_SIZE} (restore tests/conformance/cases from git)"
+    )
 
 #: Cases whose recorded transitions show BT.CPP's SimpleActionNode (IDLE->RUNNING->SUCCESS)
 #: for a `sync_action` leaf, which the runner builds as a SyncActionNode (IDLE->SUCCESS), or
@@ -41,25 +51,10 @@ LEAF_KIND_TRANSITIONS: Final = frozenset(
 )
 
 
-def _runner() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("run_aiobt", SHARED / "run_aiobt.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-@pytest.fixture(scope="module")
-def runner() -> ModuleType:
-    if not CASES:
-        pytest.skip(f"the shared conformance corpus is not beside the checkout ({SHARED})")
-    return _runner()
-
-
 @pytest.mark.parametrize("backend", ["asyncio", "trio"])
 @pytest.mark.parametrize("path", CASES, ids=[p.stem for p in CASES])
-def test_conformance_case(runner: ModuleType, path: Path, backend: str) -> None:
-    result: dict[str, Any] = runner.run_one(path, backend)
+def test_conformance_case(path: Path, backend: str) -> None:
+    result: dict[str, Any] = run_aiobt.run_one(path, backend)
     assert result["diffs"] == []
     if path.stem not in LEAF_KIND_TRANSITIONS:
         assert result["transitions"] == []
@@ -70,3 +65,12 @@ def test_every_deliberate_difference_names_its_reason() -> None:
         case = json.loads(path.read_text())
         if "expect_aiobt" in case:
             assert case.get("aiobt_reason"), path.stem
+
+
+def test_the_runner_refuses_a_missing_or_empty_corpus(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert run_aiobt.main([str(tmp_path / "nowhere")]) == 2
+    assert "the conformance corpus is missing" in capsys.readouterr().out
+    assert run_aiobt.main([str(tmp_path)]) == 2
+    assert "no conformance case in" in capsys.readouterr().out

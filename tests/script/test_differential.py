@@ -6,7 +6,7 @@ int, aiobt as a double, like 4.10), strings exactly, and an error (at load or ti
 matches any error.
 
 Where 4.8.2 differs from 4.10 (spec §0.1, §2.10) or where aiobt differs on purpose
-(``../shared/spec/README.md``), the case sits in ``KNOWN_DIFFERENCES`` with the reason and
+(docs/differences.md), the case sits in ``KNOWN_DIFFERENCES`` with the reason and
 aiobt's expected result; the test checks both that aiobt gives it and that the oracle still
 differs. The Hypothesis strategies stay out of those areas: every binary operation is
 parenthesised (4.8 has right-associative ``-`` and ``/`` and precedence "groups"), ``..`` only

@@ -15,6 +15,7 @@ from ...convert import number_to_string
 from ...errors import BlackboardError, LogicError, ScriptError, ScriptSyntaxError
 from ...ports import blackboard_key
 from ...script import CompiledScript, parse_script
+from ...script.lint import check_condition
 from ..tree_node import TreeNode
 
 #: The port name, verbatim from BT.CPP.
@@ -44,6 +45,8 @@ class ScriptCode:
         node: the node that owns the port.
         owner: the node kind named in errors (``"Script"``, ``"ScriptCondition"``).
         allow_empty: whether ``code=""`` is accepted (as a script that does nothing).
+        condition: the code is a test (ScriptCondition): its value must not be an
+            assignment (see ``aiobt.script.lint``).
 
     Raises:
         LogicError: the port has no value, or refers to an entry that is missing or empty
@@ -51,12 +54,24 @@ class ScriptCode:
         ScriptSyntaxError: the code does not parse (all-blank code is "Empty Script").
     """
 
-    __slots__ = ("_allow_empty", "_key", "_node", "_owner", "_text", "dynamic", "script")
+    __slots__ = (
+        "_allow_empty",
+        "_condition",
+        "_key",
+        "_node",
+        "_owner",
+        "_text",
+        "dynamic",
+        "script",
+    )
 
-    def __init__(self, node: TreeNode, owner: str, *, allow_empty: bool) -> None:
+    def __init__(
+        self, node: TreeNode, owner: str, *, allow_empty: bool, condition: bool = False
+    ) -> None:
         self._node = node
         self._owner = owner
         self._allow_empty = allow_empty
+        self._condition = condition
         text = node.config.input_ports.get(CODE)
         #: The blackboard key the code is read from, or None for a literal.
         self._key = blackboard_key(CODE, text) if text is not None else None
@@ -109,5 +124,7 @@ class ScriptCode:
             script = None
         else:
             script = parse_script(text)  # all-blank code: "Empty Script"
+            if self._condition:
+                check_condition(script.program)
         self.script = script
         self._text = text

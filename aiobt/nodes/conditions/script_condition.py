@@ -59,7 +59,7 @@ class ScriptCondition(ConditionNode):
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         super().__init__(name, config)
-        self._code = ScriptCode(self, "ScriptCondition", allow_empty=False)
+        self._code = ScriptCode(self, "ScriptCondition", allow_empty=False, condition=True)
 
     def tick(self) -> NodeStatus:
         code = self._code

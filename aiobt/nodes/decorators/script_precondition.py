@@ -11,6 +11,7 @@ from ...convert import convert_from_string
 from ...errors import BlackboardError, LogicError, ScriptError, ScriptSyntaxError
 from ...ports import PortsList, blackboard_key, input_port
 from ...script import parse_script, to_bool
+from ...script.lint import check_condition
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
 from ..tree_node import NodeConfig
@@ -25,6 +26,12 @@ IF: Final = "if"
 ELSE: Final = "else"
 
 _Script = Callable[..., object]
+
+
+def _parse_condition(code: str) -> _Script:
+    script = parse_script(code)
+    check_condition(script.program)
+    return script
 
 
 class PreconditionNode(DecoratorNode):
@@ -81,7 +88,7 @@ class PreconditionNode(DecoratorNode):
         #: The blackboard key holding the script, or None when it is written in the XML.
         self._if_key = blackboard_key(IF, raw) if raw is not None else None
         self._if_text = self._read_if(LogicError)
-        self._script: _Script = parse_script(self._if_text)
+        self._script: _Script = _parse_condition(self._if_text)
         raw_else = config.input_ports.get(ELSE)
         #: Cached `else` when it cannot change (a literal or the default); read on each
         #: tick otherwise.
@@ -118,7 +125,7 @@ class PreconditionNode(DecoratorNode):
             text = self._read_if(BlackboardError)
             if text != self._if_text:
                 try:
-                    self._script = parse_script(text)
+                    self._script = _parse_condition(text)
                 except ScriptSyntaxError as exc:
                     raise exc.located(self._attribute_location(IF)) from None
                 self._if_text = text

@@ -268,7 +268,14 @@ CASES = [
         "</Sequence>",
     ),
     Case("unset-key-from-entry", '<UnsetBlackboard key="{k}"/>', initial={"k": "a", "a": 1}),
-    Case("unset-no-key", "<UnsetBlackboard/>"),
+    Case(
+        "unset-no-key",
+        "<UnsetBlackboard/>",
+        aiobt=(["load-error"], {}),
+        oracle=(["error"], {}),
+        reason="a built-in without a port it cannot tick without is a load error in aiobt "
+        "(docs/differences.md); BT.CPP fails the tick",
+    ),
     # -- WasEntryUpdated ------------------------------------------------------------------
     Case("updated-braces", '<WasEntryUpdated entry="{a}"/>', ticks=3, initial={"a": 1}),
     Case("updated-bare", '<WasEntryUpdated entry="a"/>', ticks=3, initial={"a": 1}),

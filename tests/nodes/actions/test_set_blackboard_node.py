@@ -218,18 +218,11 @@ async def test_string_typed_parent_entry_refuses_a_double_from_an_autoremapped_s
     assert tree.root_blackboard().get("pos") == "3.0"
 
 
-@pytest.mark.parametrize(
-    ("body", "fragment"),
-    [
-        ('<SetBlackboard value="1"/>', "missing port [output_key]"),
-        ('<SetBlackboard output_key="x"/>', "missing port [value]"),
-        ('<SetBlackboard value="1" output_key=""/>', "port [output_key] is empty"),
-    ],
-)
-async def test_missing_ports_fail_the_tick(body: str, fragment: str) -> None:
-    tree = make_tree(body)
+async def test_empty_output_key_fails_the_tick() -> None:
+    # A missing value or output_key is a load error: tests/xml/test_lint.py.
+    tree = make_tree('<SetBlackboard value="1" output_key=""/>')
     error = await tick_error(tree)
-    assert fragment in str(error)
+    assert "port [output_key] is empty" in str(error)
 
 
 async def test_set_blackboard_halt_resets_status_only() -> None:

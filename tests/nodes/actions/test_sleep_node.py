@@ -158,7 +158,7 @@ async def test_sleep_uses_no_thread() -> None:
 @pytest.mark.parametrize(
     ("body", "fragment"),
     [
-        ("<Sleep/>", "Missing parameter [msec] in SleepNode"),
+        ('<Sleep msec="{ms}"/>', "Missing parameter [msec] in SleepNode"),
         ('<Sleep msec="-1"/>', "Invalid [msec] in SleepNode"),
     ],
 )

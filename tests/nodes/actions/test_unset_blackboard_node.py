@@ -98,8 +98,8 @@ async def test_unset_inside_a_subtree_removes_its_local_entry() -> None:
     await tick_error(tree, "Variable not found: a")
 
 
-async def test_unset_without_key_fails_the_tick() -> None:
-    tree = make_tree("<UnsetBlackboard/>")
+async def test_unset_key_from_a_missing_entry_fails_the_tick() -> None:
+    tree = make_tree('<UnsetBlackboard key="{k}"/>')
     await tick_error(tree, r"missing input port \[key\]")
 
 

@@ -123,7 +123,7 @@ CASES: dict[str, Case] = {
 #: Where BT.CPP 4.8.2 (and 4.10) differ from what aiobt does on purpose.
 DIFFERS = {
     "two-children-failed-stateful-condition-is-started-again": (
-        "deliberate difference (../shared/spec/README.md): BT.CPP leaves the failed condition "
+        "deliberate difference (docs/differences.md): BT.CPP leaves the failed condition "
         "FAILURE, so the stateful condition returns that stored FAILURE without on_start"
     ),
 }

@@ -131,11 +131,10 @@ async def test_delay_skipped_child_ends_the_run_and_the_next_tick_waits_again() 
 @pytest.mark.parametrize(
     ("xml", "initial"),
     [
-        ('<Delay><C name="c"/></Delay>', None),
         ('<Delay delay_msec="{ms}"><C name="c"/></Delay>', None),
         ('<Delay delay_msec="{ms}"><C name="c"/></Delay>', -1),
     ],
-    ids=["no-port", "missing-entry", "negative-entry"],
+    ids=["missing-entry", "negative-entry"],
 )
 async def test_delay_missing_delay_msec_is_a_tick_error(xml: str, initial: object) -> None:
     bb = Blackboard.create()

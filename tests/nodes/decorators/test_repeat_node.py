@@ -124,11 +124,10 @@ async def test_repeat_reads_num_cycles_from_the_blackboard_every_tick() -> None:
 @pytest.mark.parametrize(
     ("xml", "initial"),
     [
-        ('<Repeat><C name="c"/></Repeat>', None),
         ('<Repeat num_cycles="{n}"><C name="c"/></Repeat>', None),
         ('<Repeat num_cycles="{n}"><C name="c"/></Repeat>', "abc"),
     ],
-    ids=["no-port", "missing-entry", "not-an-integer"],
+    ids=["missing-entry", "not-an-integer"],
 )
 async def test_repeat_missing_num_cycles_is_a_tick_error(xml: str, initial: object) -> None:
     bb = Blackboard.create()

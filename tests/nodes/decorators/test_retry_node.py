@@ -131,15 +131,9 @@ async def test_retry_failed_re_read_keeps_the_value_of_the_tick() -> None:
             await tree.tick_exactly_once()
 
 
-@pytest.mark.parametrize(
-    "xml",
-    [
-        '<RetryUntilSuccessful><C name="c"/></RetryUntilSuccessful>',
-        '<RetryUntilSuccessful num_attempts="{n}"><C name="c"/></RetryUntilSuccessful>',
-    ],
-    ids=["no-port", "missing-entry"],
-)
-async def test_retry_missing_num_attempts_is_a_tick_error(xml: str) -> None:
+async def test_retry_missing_num_attempts_entry_is_a_tick_error() -> None:
+    # Without the port at all it is a load error: tests/xml/test_lint.py.
+    xml = '<RetryUntilSuccessful num_attempts="{n}"><C name="c"/></RetryUntilSuccessful>'
     factory = aiobt.BehaviorTreeFactory()
     Leaves(factory).condition("C", SUCCESS)
     tree = factory.create_tree_from_text(wrap(xml))

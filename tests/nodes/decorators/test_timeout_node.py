@@ -227,11 +227,10 @@ async def test_timeout_skipped_in_a_sequence_leaves_no_timer() -> None:
 @pytest.mark.parametrize(
     ("xml", "initial"),
     [
-        ('<Timeout><A name="a"/></Timeout>', None),
         ('<Timeout msec="{ms}"><A name="a"/></Timeout>', None),
         ('<Timeout msec="{ms}"><A name="a"/></Timeout>', -5),
     ],
-    ids=["no-port", "missing-entry", "negative-entry"],
+    ids=["missing-entry", "negative-entry"],
 )
 async def test_timeout_missing_msec_is_a_tick_error(xml: str, initial: object) -> None:
     bb = Blackboard.create()
