@@ -4,11 +4,11 @@ from __future__ import annotations
 
 __all__ = ("BUILTIN_NODES", "REQUIRED_PORTS")
 
+from ..ports import PortDirection
 from .actions import NODES as _ACTIONS
 from .conditions import NODES as _CONDITIONS
 from .controls import NODES as _CONTROLS
 from .decorators import NODES as _DECORATORS
-from ..ports import PortDirection
 from .decorators.subtree_node import SubTreeNode
 from .tree_node import TreeNode
 

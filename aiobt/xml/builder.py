@@ -22,9 +22,9 @@ from .._context import TreeContext
 from ..blackboard import Blackboard
 from ..convert import convert_from_string, converter_for
 from ..errors import LogicError, PortError, ScriptSyntaxError, UnknownNodeError, XMLError
+from ..nodes.builtins import REQUIRED_PORTS
 from ..nodes.control_node import ControlNode
 from ..nodes.decorator_node import DecoratorNode
-from ..nodes.builtins import REQUIRED_PORTS
 from ..nodes.decorators.subtree_node import SubTreeNode
 from ..nodes.tree_node import Conditions, NodeConfig, TreeNode
 from ..ports import PortDirection, PortInfo, blackboard_key, is_valid_port_name

@@ -103,11 +103,30 @@ _RESERVED_ATTRIBUTES: Final = frozenset(
 _MISSING_FORMAT_WARNING: Final = (
     'The first tag of the XML (<root>) should contain the attribute [BTCPP_format="4"]'
 )
+#: A tree ID with spaces (``ID="Pick Object"``): loaded, with this warning.
+_SPACED_TREE_ID: Final = (
+    "the tree ID '{}' contains spaces: aiobt loads it as BehaviorTree.CPP 4.8 does (MoveIt "
+    "Pro names its objectives so), but BehaviorTree.CPP 4.9 and later refuse it"
+)
 
 # Everything in a prolog that may precede <!DOCTYPE: whitespace, the XML declaration, PIs and
 # comments. Scanned by hand (see _find_doctype), never with a backtracking regex.
 _WHITESPACE: Final = re.compile(rb"[ \t\r\n]+")
 _LXML_LOCATION_SUFFIX: Final = re.compile(r", line \d+, column \d+$")
+
+# A bare '&' (one that starts no entity or character reference, e.g. the '&&' of a script),
+# outside comments, CDATA sections and PIs: tinyxml2, BT.CPP's parser, keeps it as text,
+# libxml2 refuses the document. Such '&' are swapped for DEL before parsing (one byte for one,
+# so every line and column stays exact) and swapped back in the parsed values; documents that
+# hold a DEL of their own are left as they are. References (&amp; &#38; &name;) are untouched:
+# an unknown entity is still an error, and no entity is ever expanded.
+_BARE_AMPERSAND: Final = re.compile(
+    rb"<!--.*?-->|<!\[CDATA\[.*?\]\]>|<\?.*?\?>"
+    rb"|(&)(?!#[0-9]+;|#x[0-9a-fA-F]+;|[A-Za-z_:\x80-\xff][-A-Za-z0-9._:\x80-\xff]*;)",
+    re.DOTALL,
+)
+_DEL: Final = b"\x7f"
+_DEL_REFERENCE: Final = re.compile(rb"&#0*127;|&#[xX]0*7[fF];")
 
 # In a well-formed, DTD-free document: comments, CDATA sections and PIs are skipped whole
 # (a '<' inside them is not markup); any other '<' not followed by '/' opens a start tag.
@@ -182,9 +201,13 @@ def _forbidden_char(name: str) -> str | None:
     return found.group() if found is not None else None
 
 
-def _check_model_name(name: str, filename: str | None, line: int) -> None:
-    """BT.CPP ``validateModelName``: tree IDs, SubTree IDs and compact element names."""
-    if not name:
+def _check_model_name(name: str, filename: str | None, line: int, *, tree_id: bool = False) -> None:
+    """BT.CPP ``validateModelName``: tree IDs, SubTree IDs and compact element names.
+
+    With ``tree_id``, spaces are allowed (see ``_SPACED_TREE_ID``): BT.CPP 4.8 loads such
+    tree IDs, and MoveIt Pro names its objectives (trees) with their display names.
+    """
+    if not name or (tree_id and not name.strip(" ")):
         raise XMLError("Model/Node type name cannot be empty", filename=filename, line=line)
     if name in ("Root", "root"):
         raise XMLError(
@@ -192,7 +215,7 @@ def _check_model_name(name: str, filename: str | None, line: int) -> None:
             filename=filename,
             line=line,
         )
-    bad = _forbidden_char(name)
+    bad = _forbidden_char(name.replace(" ", "") if tree_id else name)
     if bad is not None:
         raise XMLError(
             f"Model name '{name}' contains forbidden character {_describe_char(bad)}",
@@ -359,6 +382,33 @@ def _start_tag_lines(data: bytes) -> list[int]:
     return lines
 
 
+def _mask_bare_ampersands(data: bytes) -> bytes | None:
+    """*data* with every bare ``&`` replaced by DEL, or ``None`` when there is none (or the
+    document has a DEL of its own, which the swap back could not tell apart)."""
+    if b"&" not in data or _DEL in data or _DEL_REFERENCE.search(data):
+        return None
+    positions = [m.start(1) for m in _BARE_AMPERSAND.finditer(data) if m.lastindex == 1]
+    if not positions:
+        return None
+    masked = bytearray(data)
+    for position in positions:
+        masked[position] = 0x7F
+    return bytes(masked)
+
+
+def _unmask_ampersands(root: etree._Element) -> None:
+    """Swap DEL back to ``&`` in every attribute value and text of the parsed document."""
+    for element in root.iter():
+        for key, value in element.items():
+            text = str(value)
+            if "\x7f" in text:
+                element.set(key, text.replace("\x7f", "&"))
+        if element.text and "\x7f" in element.text:
+            element.text = element.text.replace("\x7f", "&")
+        if element.tail and "\x7f" in element.tail:
+            element.tail = element.tail.replace("\x7f", "&")
+
+
 def _source_excerpt(data: bytes, line: int, column: int | None) -> str:
     """The offending source line (at most 200 characters) and a caret, for syntax errors."""
     lines = _ascii_view(data).split(b"\n")
@@ -480,8 +530,10 @@ class _Reader:
             remove_comments=True,
             remove_pis=True,
         )
+        # Only ASCII-compatible documents (the view is the data itself) are masked.
+        masked = _mask_bare_ampersands(data) if view is data else None
         try:
-            root = etree.fromstring(data, parser)
+            root = etree.fromstring(masked if masked is not None else data, parser)
         except etree.XMLSyntaxError as exc:
             raise self._syntax_error(exc, data, filename) from None
         except (etree.LxmlError, ValueError, LookupError) as exc:
@@ -492,6 +544,8 @@ class _Reader:
         if getattr(docinfo, "doctype", "") or docinfo.internalDTD is not None:
             # Belt and braces: the prolog scan above should have refused it already.
             self._refuse_dtd(filename, None)
+        if masked is not None:
+            _unmask_ampersands(root)
 
         lines = self._count_and_locate(root, view, filename)
         return self._read_document(root, source, lines)
@@ -611,7 +665,14 @@ class _Reader:
             if name == _INCLUDE_TAG:
                 parsed.includes.append(self._read_include(element, filename, line))
             elif name == _TREE_TAG:
-                parsed.trees.append(self._read_tree(element, filename, line, len(top) > 1, line_of))
+                tree = self._read_tree(element, filename, line, len(top) > 1, line_of)
+                if tree.tree_id is not None and " " in tree.tree_id:
+                    parsed.warnings.append(
+                        LoadWarning(
+                            _SPACED_TREE_ID.format(tree.tree_id), filename=filename, line=line
+                        )
+                    )
+                parsed.trees.append(tree)
             elif name == _MODELS_TAG:
                 parsed.models.extend(self._read_models(element, filename, line_of))
             else:
@@ -662,7 +723,7 @@ class _Reader:
                     line=line,
                 )
         else:
-            _check_model_name(tree_id, filename, line)
+            _check_model_name(tree_id, filename, line, tree_id=True)
         children = _child_elements(element)
         if len(children) != 1:
             raise XMLError(
@@ -753,7 +814,7 @@ class _Reader:
                     line=line,
                 )
             if id_value not in self.valid_names:
-                _check_model_name(id_value, filename, line)
+                _check_model_name(id_value, filename, line, tree_id=True)
                 self.valid_names.add(id_value)
             node_id, explicit, subtree_id = SUBTREE_TAG, False, id_value
         elif tag in EXPLICIT_TAGS:

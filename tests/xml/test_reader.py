@@ -231,11 +231,13 @@ def test_structural_errors(xml: str, fragment: str, line: int | None) -> None:
 
 
 NAME_ERRORS: list[tuple[str, str]] = [
-    # model names: BehaviorTree IDs, SubTree IDs, compact element names (BT.CPP 4.9+)
+    # model names: BehaviorTree IDs, SubTree IDs, compact element names (BT.CPP 4.9+);
+    # spaces in tree IDs are allowed with a warning (tests/xml/test_real_world.py)
     (
-        wrap('<BehaviorTree ID="A b"><X/></BehaviorTree>'),
-        "Model name 'A b' contains forbidden character ' '",
+        wrap('<BehaviorTree ID="A b|c"><X/></BehaviorTree>'),
+        "Model name 'A b|c' contains forbidden character '|'",
     ),
+    (wrap('<BehaviorTree ID="  "><X/></BehaviorTree>'), "Model/Node type name cannot be empty"),
     (
         wrap('<BehaviorTree ID="a.b"><X/></BehaviorTree>'),
         "Model name 'a.b' contains forbidden character '.'",
