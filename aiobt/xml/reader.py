@@ -10,21 +10,29 @@ Checked here, each failure an :class:`~aiobt.errors.XMLError` with the file and 
   before the parser runs, so no entity is ever expanded; the parser is also set to load no DTD,
   no external entity and nothing from the network, and whatever slips past the prolog scan,
   e.g. in an exotic encoding, is refused after parsing); well-formedness (the parser's message,
-  line and column); nesting depth and element count (never a ``RecursionError``: nothing here
-  recurses);
+  line and column), except that a bare ``&`` (one that starts no reference, as in a script's
+  ``a && b``) is kept as text, as BT.CPP's tinyxml2 keeps it; nesting depth and element count
+  (never a ``RecursionError``: nothing here recurses);
 * ``<root>``: its name, ``BTCPP_format`` (absent: a warning; anything but ``"4"``: an error),
   at most one ``<TreeNodesModel>``;
 * ``<BehaviorTree>``: exactly one child, the ``ID`` rules, tree IDs unique in the whole read;
 * node elements: the explicit forms need ``ID``, compact ones must not have it, ``<SubTree>``
   needs ``ID`` and no children, model names (tree IDs, SubTree IDs, compact tags) and
-  instance names (``name``) are valid (BT.CPP 4.9+ rules);
+  instance names (``name``) are valid (BT.CPP 4.9+ rules), but a tree ID may hold spaces (a
+  warning: BT.CPP 4.8 and MoveIt Pro objectives allow them, 4.9+ refuse them);
 * ``<TreeNodesModel>``: ``SubTree`` entries need ``ID``, their ports a valid ``name``;
 * ``<include path>``: relative to the including file's directory, confined to the include root,
   absolute paths only when allowed, no ``ros_pkg``, no cycles, bounded nesting.
 
 Differs from BT.CPP on purpose: a ``BTCPP_format`` other than ``"4"`` is refused; two trees
 with the same ID are an error (BT.CPP silently keeps the last); a file reached twice through
-``<include>`` without a cycle (a diamond) is loaded once; includes are confined as above.
+``<include>`` without a cycle (a diamond) is loaded once; includes are confined as above; an
+unknown entity reference (``&nbsp;``) is an error (tinyxml2 keeps it as text); tree IDs with
+spaces load (BT.CPP 4.9+ refuse them).
+
+Remarks that do not stop the load (a missing ``BTCPP_format``, an ignored element, a tree ID
+with spaces) are :class:`~aiobt.errors.LoadWarning` objects in ``Document.warnings``; the
+factory issues them with :func:`warnings.warn`.
 """
 
 from __future__ import annotations
