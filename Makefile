@@ -1,22 +1,26 @@
 # `make test` and `make demo` work on a fresh machine: they create .venv when it is missing.
+# `make pytest VENV=.venv-3.12 PYTHON=python3.12 EXTRAS=test` runs the suite on another Python
+# (what CI does for every Python the package claims: .ci/run).
 PYTHON ?= python3
-VENV := .venv
+VENV ?= .venv
+EXTRAS ?= test,bench
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+LINTED := aiobt tests benchmarks examples conftest.py
 
-.PHONY: test demo lint typecheck pytest conformance bench clean
+.PHONY: test demo lint typecheck pytest conformance bench ci clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test,bench]'
+	$(PY) -m pip install --quiet -e '.[$(EXTRAS)]'
 	touch $(STAMP)
 
 test: $(STAMP) lint typecheck pytest
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check aiobt tests benchmarks examples
-	$(VENV)/bin/ruff format --check aiobt tests benchmarks examples
+	$(VENV)/bin/ruff check $(LINTED)
+	$(VENV)/bin/ruff format --check $(LINTED)
 
 typecheck: $(STAMP)
 	$(VENV)/bin/mypy
@@ -35,5 +39,9 @@ bench: $(STAMP)
 	$(PY) benchmarks/bench_script.py
 	$(PY) benchmarks/bench_tick.py
 
+# The whole CI: `make test`, then the suite on every other Python the package claims.
+ci:
+	.ci/run
+
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf .venv .venv-3.* build *.egg-info

@@ -1,0 +1,96 @@
+"""Packaging as a user project sees it: type checkers find an editable install of aiobt.
+
+A project that depends on ``pip install -e path/to/aiobt`` and runs ``mypy --strict`` must
+find aiobt and its ``py.typed``. setuptools' default editable install is an import hook that
+type checkers cannot follow ("Cannot find implementation or library stub"); aiobt's
+``package-dir`` makes it a plain path entry instead (pyproject.toml). The check runs mypy in
+a subprocess from a folder outside the project, against this interpreter's environment, as
+the user's CI would.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import aiobt
+
+PROJECT = Path(__file__).resolve().parents[1]
+
+USER_CODE = """\
+import aiobt
+
+
+async def mission(factory: aiobt.BehaviorTreeFactory) -> aiobt.NodeStatus:
+    tree = factory.create_tree_from_text("<root BTCPP_format='4'/>")
+    async with tree:
+        return await tree.tick_once()
+
+
+status: aiobt.NodeStatus = aiobt.NodeStatus.SUCCESS
+wrong: str = aiobt.NodeStatus.SUCCESS
+"""
+
+
+def _clean_env() -> dict[str, str]:
+    env = dict(os.environ)
+    for name in ("MYPYPATH", "PYTHONPATH"):
+        env.pop(name, None)
+    return env
+
+
+def test_aiobt_is_imported_from_this_checkout() -> None:
+    """The premise: the suite runs against an (editable) install of this very folder."""
+    assert Path(aiobt.__file__).resolve().parent == PROJECT / "aiobt"
+
+
+def test_mypy_strict_in_a_user_project_finds_aiobt(tmp_path: Path) -> None:
+    pytest.importorskip("mypy")
+    (tmp_path / "mission.py").write_text(USER_CODE)
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mypy",
+            "--strict",
+            "--no-error-summary",
+            "--cache-dir",
+            str(tmp_path / ".mypy_cache"),
+            "mission.py",
+        ],
+        cwd=tmp_path,
+        env=_clean_env(),
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    # Exactly one error, the deliberate one: aiobt was found, typed, and checked.
+    assert result.stdout.splitlines() == [
+        "mission.py:11: error: Incompatible types in assignment (expression has type "
+        '"NodeStatus", variable has type "str")  [assignment]'
+    ], result.stdout + result.stderr
+
+
+def test_pytest_without_the_test_requirements_says_what_to_install() -> None:
+    """``-p no:timeout`` stands for a venv without pytest-timeout: instead of "Unknown config
+    option: timeout" (pyproject.toml sets it, ``--strict-config`` refuses it), the root
+    conftest names what is missing and the command that installs it."""
+    result = subprocess.run(
+        [sys.executable, "-m", "pytest", "-p", "no:timeout", "-q", "tests/test_convert.py"],
+        cwd=PROJECT,
+        env=_clean_env(),
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert result.returncode == pytest.ExitCode.USAGE_ERROR, result.stdout + result.stderr
+    assert result.stderr.strip() == (
+        "ERROR: aiobt's test suite needs pytest-timeout: install the test requirements with "
+        "`pip install -e '.[test]'` (`make test` sets up .venv with them)"
+    )
