@@ -22,8 +22,11 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff check $(LINTED)
 	$(VENV)/bin/ruff format --check $(LINTED)
 
+# The root conftest.py is checked on its own: with examples/testing/conftest.py in the same
+# run, mypy would see two modules named "conftest".
 typecheck: $(STAMP)
 	$(VENV)/bin/mypy
+	$(VENV)/bin/mypy conftest.py
 
 pytest: $(STAMP)
 	$(PY) -m pytest -q

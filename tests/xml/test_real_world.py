@@ -3,9 +3,10 @@
 attribute values), a Nav2-style navigation tree, and MoveIt Pro style objectives (tree IDs
 that are display names, with spaces, one file per objective).
 
-The custom leaves are scripted on both engines: a stateful action (``on_start`` /
-``on_running``, counted, logged) or a condition, returning the next letter of its instance's
-script (R, S, F; the last repeats). The behaviortreepy bindings cannot declare ports on
+The custom leaves are scripted on both engines, by the helpers of the control-node oracle
+tests (``tests/nodes/controls/_helpers.py``): a stateful action (``on_start`` /
+``on_running``, logged) or a condition, returning the next letter of its instance's script
+(R, S, F; the last repeats). The behaviortreepy bindings cannot declare ports on
 Python nodes, so the leaves have none: data flows through scripts, pre/post conditions and
 SubTree remapping. Each tick's status, the order of the leaf calls and the final root
 blackboard are compared (numbers by value: 4.8.2 stores ``true`` and comparisons as ints).
@@ -25,7 +26,7 @@ import pytest
 import aiobt
 from aiobt import NodeStatus
 from aiobt.xml import read_file
-from tests.nodes.controls._helpers import LETTERS
+from tests.nodes.controls._helpers import Script, leaf_classes, oracle_callbacks
 
 pytestmark = pytest.mark.anyio
 
@@ -116,7 +117,7 @@ TREES = [
         NAV2_CONDITIONS,
         returns={
             "path_valid": "F S S F S",
-            "goal_updated": "F F T F",
+            "goal_updated": "F F S F",
             "planner": "F R S S",
             "clear_global": "S",
             "controller": "R F R R S",
@@ -163,26 +164,6 @@ TREES = [
     ),
 ]
 
-# "T" in a script: a condition that returns SUCCESS (the goal was updated), i.e. an Inverter
-# makes it FAILURE. LETTERS has no T: map it here.
-_LETTER = {**LETTERS, "T": NodeStatus.SUCCESS}
-
-
-class _Script:
-    def __init__(self, returns: Mapping[str, str]) -> None:
-        self._returns = {name: letters.split() for name, letters in returns.items()}
-        self._cursor: dict[str, int] = {}
-        self.log: list[str] = []
-
-    def call(self, name: str, what: str) -> NodeStatus:
-        self.log.append(f"{name}:{what}")
-        letters = self._returns.get(name)
-        if letters is None:
-            return NodeStatus.SUCCESS
-        index = self._cursor.get(name, 0)
-        self._cursor[name] = index + 1
-        return _LETTER[letters[min(index, len(letters) - 1)]]
-
 
 def _number(value: object) -> object:
     if isinstance(value, bool):
@@ -206,22 +187,8 @@ def _same_blackboard(a: Mapping[str, object], b: Mapping[str, object]) -> bool:
 
 
 async def run_aiobt(case: RealTree) -> Run:
-    script = _Script(case.returns)
-
-    class Act(aiobt.StatefulActionNode):
-        def on_start(self) -> NodeStatus:
-            return script.call(self.name, "start")
-
-        def on_running(self) -> NodeStatus:
-            return script.call(self.name, "run")
-
-        def on_halted(self) -> None:
-            script.log.append(f"{self.name}:halt")
-
-    class Cond(aiobt.ConditionNode):
-        def tick(self) -> NodeStatus:
-            return script.call(self.name, "tick")
-
+    script = Script(case.returns)
+    Act, Cond, _ = leaf_classes(script)
     factory = aiobt.BehaviorTreeFactory()
     for node_id in case.actions:
         factory.register_node_type(node_id, Act)
@@ -264,21 +231,8 @@ def _oracle_value(bb: Any, key: str) -> object:
 
 
 def run_oracle(bt: Any, case: RealTree) -> Run:
-    script = _Script(case.returns)
-    to_bt = {status: getattr(bt.NodeStatus, status.name) for status in NodeStatus}
-
-    def on_start(node: Any) -> Any:
-        return to_bt[script.call(node.name(), "start")]
-
-    def on_running(node: Any) -> Any:
-        return to_bt[script.call(node.name(), "run")]
-
-    def on_halted(node: Any) -> None:
-        script.log.append(f"{node.name()}:halt")
-
-    def tick(node: Any) -> Any:
-        return to_bt[script.call(node.name(), "tick")]
-
+    script = Script(case.returns)
+    on_start, on_running, on_halted, tick = oracle_callbacks(bt, script)
     factory = bt.BehaviorTreeFactory()
     for node_id in case.actions:
         factory.register_simple_stateful_action(node_id, on_start, on_running, on_halted)

@@ -33,7 +33,9 @@ __all__ = (
     "Script",
     "assert_matches_oracle",
     "check_rows",
+    "leaf_classes",
     "make_factory",
+    "oracle_callbacks",
     "oracle_params",
     "params",
     "run_aiobt",
@@ -42,7 +44,7 @@ __all__ = (
 )
 
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import pytest
@@ -129,8 +131,11 @@ class Script:
         return self.log.count(entry)
 
 
-def make_factory(script: Script) -> aiobt.BehaviorTreeFactory:
-    """An aiobt factory with ``Act``, ``Cond`` and ``Sync`` bound to ``script``."""
+def leaf_classes(
+    script: Script,
+) -> tuple[type[aiobt.StatefulActionNode], type[aiobt.ConditionNode], type[aiobt.SyncActionNode]]:
+    """The aiobt leaf classes bound to ``script``: a stateful action, a condition and a
+    synchronous action, each logging ``name:what`` and returning the next status."""
 
     class Act(aiobt.StatefulActionNode):
         def on_start(self) -> NodeStatus:
@@ -150,6 +155,12 @@ def make_factory(script: Script) -> aiobt.BehaviorTreeFactory:
         def tick(self) -> NodeStatus:
             return script.call(self.name, "tick")
 
+    return Act, Cond, Sync
+
+
+def make_factory(script: Script) -> aiobt.BehaviorTreeFactory:
+    """An aiobt factory with ``Act``, ``Cond`` and ``Sync`` bound to ``script``."""
+    Act, Cond, Sync = leaf_classes(script)
     factory = aiobt.BehaviorTreeFactory()
     factory.register_node_type("Act", Act)
     factory.register_node_type("Cond", Cond)
@@ -259,20 +270,7 @@ def run_oracle(
     """The same as ``run_aiobt``, on BehaviorTree.CPP 4.8.2 (behaviortreepy)."""
     bt: Any = pytest.importorskip("behaviortreepy")
     script = Script(returns)
-    to_bt = {status: getattr(bt.NodeStatus, status.name) for status in NodeStatus}
-
-    def on_start(node: Any) -> Any:
-        return to_bt[script.call(node.name(), "start")]
-
-    def on_running(node: Any) -> Any:
-        return to_bt[script.call(node.name(), "run")]
-
-    def on_halted(node: Any) -> None:
-        script.halted(node.name())
-
-    def tick(node: Any) -> Any:
-        return to_bt[script.call(node.name(), "tick")]
-
+    on_start, on_running, on_halted, tick = oracle_callbacks(bt, script)
     factory = bt.BehaviorTreeFactory()
     factory.register_simple_stateful_action("Act", on_start, on_running, on_halted)
     factory.register_simple_condition("Cond", tick)
@@ -303,6 +301,26 @@ def run_oracle(
             break
         out.append((result, script.take_log()))
     return out
+
+
+def oracle_callbacks(bt: Any, script: Script) -> tuple[Callable[..., Any], ...]:
+    """``(on_start, on_running, on_halted, tick)`` for behaviortreepy's simple nodes, bound to
+    ``script`` like ``leaf_classes`` (leaves are named by ``node.name()``)."""
+    to_bt = {status: getattr(bt.NodeStatus, status.name) for status in NodeStatus}
+
+    def on_start(node: Any) -> Any:
+        return to_bt[script.call(node.name(), "start")]
+
+    def on_running(node: Any) -> Any:
+        return to_bt[script.call(node.name(), "run")]
+
+    def on_halted(node: Any) -> None:
+        script.halted(node.name())
+
+    def tick(node: Any) -> Any:
+        return to_bt[script.call(node.name(), "tick")]
+
+    return on_start, on_running, on_halted, tick
 
 
 def _bt_set(bb: Any, key: str, value: bool | int | str) -> None:
