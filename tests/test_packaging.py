@@ -36,11 +36,20 @@ wrong: str = aiobt.NodeStatus.SUCCESS
 """
 
 
-def _clean_env() -> dict[str, str]:
+def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
+    """This interpreter with ``args``, in ``cwd``, without path overrides from the caller."""
     env = dict(os.environ)
     for name in ("MYPYPATH", "PYTHONPATH"):
         env.pop(name, None)
-    return env
+    return subprocess.run(
+        [sys.executable, *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
 
 
 def test_aiobt_is_imported_from_this_checkout() -> None:
@@ -51,23 +60,10 @@ def test_aiobt_is_imported_from_this_checkout() -> None:
 def test_mypy_strict_in_a_user_project_finds_aiobt(tmp_path: Path) -> None:
     pytest.importorskip("mypy")
     (tmp_path / "mission.py").write_text(USER_CODE)
-    result = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "mypy",
-            "--strict",
-            "--no-error-summary",
-            "--cache-dir",
-            str(tmp_path / ".mypy_cache"),
-            "mission.py",
-        ],
-        cwd=tmp_path,
-        env=_clean_env(),
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
+    cache = str(tmp_path / ".mypy_cache")
+    result = _run(
+        ["-m", "mypy", "--strict", "--no-error-summary", "--cache-dir", cache, "mission.py"],
+        tmp_path,
     )
     # Exactly one error, the deliberate one: aiobt was found, typed, and checked.
     assert result.stdout.splitlines() == [
@@ -80,15 +76,7 @@ def test_pytest_without_the_test_requirements_says_what_to_install() -> None:
     """``-p no:timeout`` stands for a venv without pytest-timeout: instead of "Unknown config
     option: timeout" (pyproject.toml sets it, ``--strict-config`` refuses it), the root
     conftest names what is missing and the command that installs it."""
-    result = subprocess.run(
-        [sys.executable, "-m", "pytest", "-p", "no:timeout", "-q", "tests/test_convert.py"],
-        cwd=PROJECT,
-        env=_clean_env(),
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-    )
+    result = _run(["-m", "pytest", "-p", "no:timeout", "-q", "tests/test_convert.py"], PROJECT)
     assert result.returncode == pytest.ExitCode.USAGE_ERROR, result.stdout + result.stderr
     assert result.stderr.strip() == (
         "ERROR: aiobt's test suite needs pytest-timeout: install the test requirements with "
