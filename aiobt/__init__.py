@@ -16,6 +16,7 @@ from .errors import BlackboardError as BlackboardError
 from .errors import ExecutionError as ExecutionError
 from .errors import HaltTimeoutError as HaltTimeoutError
 from .errors import JSONConversionError as JSONConversionError
+from .errors import LoadWarning as LoadWarning
 from .errors import LoggerError as LoggerError
 from .errors import LogicError as LogicError
 from .errors import NodeExecutionError as NodeExecutionError
@@ -70,6 +71,7 @@ __all__ = (
     "ExecutionError",
     "HaltTimeoutError",
     "JSONConversionError",
+    "LoadWarning",
     "LoggerError",
     "LogicError",
     "NodeConfig",

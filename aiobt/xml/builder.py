@@ -29,12 +29,14 @@ from ..blackboard import Blackboard, is_strongly_typed
 from ..convert import convert_from_string, converter_for, parse_number_literal
 from ..errors import LogicError, PortError, ScriptSyntaxError, UnknownNodeError, XMLError
 from ..nodes.actions.test_node import TestNode, TestNodeConfig
+from ..nodes.builtins import REQUIRED_PORTS
 from ..nodes.control_node import ControlNode
 from ..nodes.decorator_node import DecoratorNode
 from ..nodes.decorators.subtree_node import SubTreeNode
 from ..nodes.tree_node import Conditions, NodeConfig, TreeNode
 from ..ports import PortDirection, PortInfo, blackboard_key, is_valid_port_name
 from ..script import parse_script
+from ..script.lint import check_condition
 from ..status import NodeType
 from ..substitution import SubstitutionRule, best_rule
 from ..tree import SubtreeInfo, Tree
@@ -55,6 +57,8 @@ CONDITION_ATTRIBUTES: Final = {
     "_onSuccess": "on_success",
     "_post": "post",
 }
+#: The attributes whose script is a test: its value must not be an assignment.
+PRE_CONDITIONS: Final = frozenset({"_failureIf", "_successIf", "_skipIf", "_while"})
 _AUTOREMAP: Final = "_autoremap"
 #: The deepest tree (levels, SubTrees included) the builder accepts.
 MAX_TREE_DEPTH: Final = 5000
@@ -294,11 +298,13 @@ class _Builder:
         if substitute is None:
             node = self._construct(element, registration, name, config)
             registration_id = manifest.registration_id
+            if registration.builtin:
+                _check_required_ports(element, manifest.registration_id, inputs)
         else:
             node, registration_id = self._construct_substitute(element, substitute, name, config)
         for port, literal in literals.items():
             node.set_literal(port, literal)
-        self._install(node, registration_id, conditions)
+        self._install(node, element, registration_id, conditions)
         return node
 
     # -- substitution rules -------------------------------------------------------------------
@@ -372,19 +378,27 @@ class _Builder:
             )
         return node
 
-    def _install(self, node: TreeNode, registration_id: str, conditions: Conditions) -> None:
+    def _install(
+        self,
+        node: TreeNode,
+        element: NodeElement,
+        registration_id: str,
+        conditions: Conditions,
+    ) -> None:
         node.registration_id = registration_id
+        node._element = element
         node._context = self.context
         node._observers = self.context.observers
         node._conditions = conditions if conditions.has_any() else None
 
     def _script(self, element: NodeElement, attribute: str, code: str) -> Any:
         try:
-            return parse_script(code)
+            script = parse_script(code)
+            if attribute in PRE_CONDITIONS:
+                check_condition(script.program)
+            return script
         except ScriptSyntaxError as exc:
-            raise exc.located(
-                f'{element.location}, {element.describe()} {attribute}="{code}"'
-            ) from None
+            raise exc.located(element.attribute_location(attribute, code)) from None
 
     def _bind_port(
         self,
@@ -489,7 +503,7 @@ class _Builder:
             elif is_valid_port_name(attribute):
                 given[attribute] = value
                 self._remap(element, child_bb, attribute, value)
-        for port in self._subtree_ports(subtree_id).values():
+        for port in self.factory.subtree_ports(subtree_id).values():
             if port.name in given:
                 continue
             if port.default is not None:
@@ -510,7 +524,7 @@ class _Builder:
             conditions=scripts,
         )
         node = SubTreeNode(name, config, subtree_id)
-        self._install(node, "SubTree", conditions)
+        self._install(node, element, "SubTree", conditions)
         info = SubtreeInfo(subtree_id, path, child_bb)
         self.subtrees.append(info)
         child = _Frame(
@@ -546,14 +560,8 @@ class _Builder:
             conditions=scripts,
         )
         node, registration_id = self._construct_substitute(element, substitute, name, config)
-        self._install(node, registration_id, conditions)
+        self._install(node, element, registration_id, conditions)
         return node
-
-    def _subtree_ports(self, subtree_id: str) -> dict[str, Any]:
-        ports: dict[str, Any] = {}
-        for document in self.factory._documents:
-            ports.update(document.subtree_ports(subtree_id))
-        return ports
 
     @staticmethod
     def _remap(element: NodeElement, child_bb: Blackboard, port: str, value: str) -> None:
@@ -567,6 +575,20 @@ class _Builder:
         except ValueError as exc:
             raise element.error(f"{element.describe()} port [{port}]: {exc}") from None
         child_bb.create_local_entry(port, value if number is None else number)
+
+
+def _check_required_ports(
+    element: NodeElement, registration_id: str, inputs: Mapping[str, str]
+) -> None:
+    """A built-in missing a port it cannot tick without is refused when the tree is created
+    (BT.CPP loads it and fails on every tick); checked after the node's own constructor, so
+    the nodes that check their ports themselves keep their messages."""
+    for port in REQUIRED_PORTS.get(registration_id, ()):
+        if port not in inputs:
+            raise element.error(
+                f"{element.describe()}: Missing required port [{port}] in {registration_id}: "
+                f'it has no default value (write {port}="...")'
+            )
 
 
 def _ensure_recursion_limit(depth: int) -> None:

@@ -35,7 +35,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Final, Literal
 
-from aiobt.errors import XMLError
+from aiobt.errors import LoadWarning, XMLError
 
 #: The tags of the explicit notation ``<Action ID="OpenDoor"/>``: the tag names the family,
 #: the ``ID`` attribute the registration ID. ``SubTree`` is handled apart (see ``SUBTREE_TAG``).
@@ -136,6 +136,19 @@ class NodeElement:
         if written is not None:
             parts.append(f'name="{written}"')
         return f"<{' '.join(parts)}>"
+
+    def attribute_location(self, attribute: str, value: str | None = None) -> str:
+        """Where an attribute is written, as script errors say it:
+        ``File "x.xml", line 12, <Open name="o"> _skipIf="door"``.
+
+        Args:
+            attribute: the attribute's name.
+            value: the text to show; default: the attribute's value in this element.
+        """
+        if value is None:
+            value = self.get(attribute)
+        written = f'{attribute}="{value}"' if value is not None else attribute
+        return f"{self.location}, {self.describe()} {written}"
 
     def error(self, message: str) -> XMLError:
         """An :class:`~aiobt.errors.XMLError` located at this element (to ``raise``)."""
@@ -247,8 +260,10 @@ class Document:
         filename: the top document's file (``None`` for text without a filename).
         line: the line of the top document's ``<root>``.
         btcpp_format: the top document's ``BTCPP_format`` attribute (``"4"``) or ``None``.
-        warnings: non-fatal remarks, each starting with its location (e.g. a missing
-            ``BTCPP_format``, an ignored unknown element under ``<root>``).
+        warnings: non-fatal remarks, each a :class:`~aiobt.errors.LoadWarning` naming its
+            file and line (e.g. a missing ``BTCPP_format``, an ignored unknown element under
+            ``<root>``); the factory issues them with :func:`warnings.warn` when it loads the
+            document.
         included_files: the files read through ``<include>``, in the order they were read
             (each once, as shown in messages).
     """
@@ -259,7 +274,7 @@ class Document:
     filename: str | None
     line: int = 1
     btcpp_format: str | None = None
-    warnings: tuple[str, ...] = ()
+    warnings: tuple[LoadWarning, ...] = ()
     included_files: tuple[str, ...] = ()
 
     def tree(self, tree_id: str) -> TreeDefinition | None:

@@ -6,7 +6,6 @@ from __future__ import annotations
 from typing import Any
 
 import anyio
-import anyio.lowlevel
 
 import aiobt
 from aiobt import NodeStatus
@@ -75,7 +74,7 @@ async def test_the_tick_monitor_gets_the_status_and_the_duration() -> None:
     factory = aiobt.BehaviorTreeFactory()
 
     async def slow(node: Any) -> bool:
-        await anyio.lowlevel.checkpoint()
+        await anyio.sleep(0.01)
         return True
 
     factory.register_simple_action("Slow", slow)

@@ -8,9 +8,10 @@ from collections.abc import Callable
 from typing import ClassVar, Final
 
 from ...convert import convert_from_string
-from ...errors import BlackboardError, LogicError
+from ...errors import BlackboardError, LogicError, ScriptError, ScriptSyntaxError
 from ...ports import PortsList, blackboard_key, input_port
 from ...script import parse_script, to_bool
+from ...script.lint import check_condition
 from ...status import NodeStatus
 from ..decorator_node import DecoratorNode
 from ..tree_node import NodeConfig
@@ -25,6 +26,12 @@ IF: Final = "if"
 ELSE: Final = "else"
 
 _Script = Callable[..., object]
+
+
+def _parse_condition(code: str) -> _Script:
+    script = parse_script(code)
+    check_condition(script.program)
+    return script
 
 
 class PreconditionNode(DecoratorNode):
@@ -83,7 +90,7 @@ class PreconditionNode(DecoratorNode):
         #: The blackboard key holding the script, or None when it is written in the XML.
         self._if_key = blackboard_key(IF, raw) if raw is not None else None
         self._if_text = self._read_if(LogicError)
-        self._script: _Script = parse_script(self._if_text)
+        self._script: _Script = _parse_condition(self._if_text)
         raw_else = config.input_ports.get(ELSE)
         #: Cached `else` when it cannot change (a literal or the default); read on each
         #: tick otherwise.
@@ -119,14 +126,23 @@ class PreconditionNode(DecoratorNode):
         if self._if_key is not None:
             text = self._read_if(BlackboardError)
             if text != self._if_text:
-                self._script = parse_script(text)
+                try:
+                    self._script = _parse_condition(text)
+                except ScriptSyntaxError as exc:
+                    raise exc.located(self._attribute_location(IF)) from None
                 self._if_text = text
         else_status = self._else
         if else_status is None:
             else_status = self._read_else()
         config = self.config
         child = self.child
-        if not to_bool(self._script(config.blackboard, config.enums)):
+        script = self._script
+        try:
+            passed = to_bool(script(config.blackboard, config.enums))
+        except ScriptError as exc:
+            self._locate_script_error(exc, script, IF)
+            raise
+        if not passed:
             if child.status is RUNNING:
                 self.reset_child()  # halts it: cleanup, then its _onHalted
             if else_status is IDLE:
