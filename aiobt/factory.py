@@ -286,10 +286,13 @@ class BehaviorTreeFactory:
         """Load every ``<BehaviorTree>`` of a file; includes are relative to it."""
         self._add_document(read_file(path, limits=self.reader_limits))
 
-    def _add_document(self, document: Document) -> None:
+    def _add_document(self, document: Document, *, check: bool = True) -> None:
+        """Register the trees of ``document``; ``check=False`` skips the load-time checks,
+        for tools that run them one element at a time (aiobt.check)."""
         from .xml.builder import check_document
 
-        check_document(self, document)
+        if check:
+            check_document(self, document)
         for definition in document.trees:
             self._trees[definition.tree_id] = definition
         self._documents.append(document)

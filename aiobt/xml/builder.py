@@ -8,7 +8,14 @@ iterative, so a 5,000-deep chain of decorators builds without a RecursionError.
 
 from __future__ import annotations
 
-__all__ = ("CONDITION_ATTRIBUTES", "MAX_TREE_DEPTH", "build_tree", "check_document")
+__all__ = (
+    "CONDITION_ATTRIBUTES",
+    "MAX_TREE_DEPTH",
+    "build_tree",
+    "check_document",
+    "check_element_alone",
+    "check_tree_id",
+)
 
 import difflib
 import itertools
@@ -76,15 +83,38 @@ def _suggest(factory: BehaviorTreeFactory, node_id: str) -> list[str]:
 def check_document(factory: BehaviorTreeFactory, document: Document) -> None:
     """The checks BT.CPP runs when a document is registered (VerifyXML)."""
     for definition in document.trees:
-        if factory.registration(definition.tree_id) is not None:
-            raise XMLError(
-                f"The attribute [ID] of tag <BehaviorTree> must not use the name of a "
-                f"registered Node: '{definition.tree_id}'",
-                filename=definition.filename,
-                line=definition.line,
-            )
+        check_tree_id(factory, definition)
         for element in definition.root.iter_nodes():
             _check_element(factory, element)
+
+
+def check_tree_id(factory: BehaviorTreeFactory, definition: TreeDefinition) -> None:
+    """A ``<BehaviorTree ID>`` must not be the ID of a registered node."""
+    if factory.registration(definition.tree_id) is not None:
+        raise XMLError(
+            f"The attribute [ID] of tag <BehaviorTree> must not use the name of a "
+            f"registered Node: '{definition.tree_id}'",
+            filename=definition.filename,
+            line=definition.line,
+        )
+
+
+def check_element_alone(factory: BehaviorTreeFactory, element: NodeElement, tree_id: str) -> None:
+    """Every check of one element, without its children: the load-time checks, then its
+    instantiation in a blackboard of its own (ports, literals, scripts, SubTree remapping).
+
+    For tools that report every error of a document (``aiobt validate``), not just the first;
+    what needs the whole tree (type clashes between ports, indirect SubTree recursion, depth)
+    is left to :func:`build_tree`.
+    """
+    _check_element(factory, element)
+    builder = _Builder(factory, Blackboard.create())
+    info = SubtreeInfo(tree_id, "", builder.blackboard)
+    frame = _Frame(element, None, info, "", (tree_id,))
+    if element.is_subtree:
+        builder._subtree(frame)
+    else:
+        builder._node(frame)
 
 
 def _check_element(factory: BehaviorTreeFactory, element: NodeElement) -> None:
