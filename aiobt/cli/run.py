@@ -1,3 +1,199 @@
-HELP="x"; DESCRIPTION="x"
-def add_arguments(p): pass
-def run(a): return 0
+"""``aiobt run``: run a tree with your nodes; a progress line, the result, the exit status."""
+
+from __future__ import annotations
+
+__all__ = ("DESCRIPTION", "HELP", "add_arguments", "run")
+
+import argparse
+import ipaddress
+import sys
+import time
+from typing import TYPE_CHECKING, Any, Final
+
+import anyio
+
+from ..errors import BehaviorTreeError, LogicError
+from ..factory import BehaviorTreeFactory
+from ..status import NodeStatus
+from ._common import (
+    EXIT_ERROR,
+    EXIT_FAILURE,
+    EXIT_OK,
+    EXIT_SKIPPED,
+    CommandError,
+    add_nodes_argument,
+    load_setup,
+)
+from ._progress import Progress
+
+if TYPE_CHECKING:
+    from ..tree import Tree
+
+HELP: Final = "run a tree with your nodes"
+DESCRIPTION: Final = (
+    "Run a tree with the nodes --nodes registers, with a progress line on stderr, and print "
+    "the result. Exit status: 0 SUCCESS, 1 FAILURE, 3 SKIPPED, 4 an exception escaped a "
+    "node, 2 the tree does not load. --web serves the live viewer while it runs (on "
+    "127.0.0.1 unless --host says otherwise)."
+)
+_EXIT: Final = {NodeStatus.SUCCESS: EXIT_OK, NodeStatus.FAILURE: EXIT_FAILURE}
+DEFAULT_PORT: Final = 8765
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="FILE", help="a BT.CPP 4 XML file")
+    add_nodes_argument(parser)
+    parser.add_argument("--tree", metavar="ID", help="the tree to run (default: the main tree)")
+    parser.add_argument(
+        "--backend", choices=("asyncio", "trio"), default="asyncio", help="default: asyncio"
+    )
+    parser.add_argument(
+        "--sleep",
+        type=float,
+        default=0.01,
+        metavar="SECONDS",
+        help="polling period for nodes that are polled (tick_while_running); default 0.01",
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress line")
+    web = parser.add_argument_group("live viewer (needs the web extra: pip install 'aiobt[web]')")
+    web.add_argument("--web", action="store_true", help="serve the live viewer while it runs")
+    web.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="address to serve it on (default 127.0.0.1; anything else exposes it)",
+    )
+    web.add_argument(
+        "--port", type=int, default=DEFAULT_PORT, help=f"default {DEFAULT_PORT}; 0: any free port"
+    )
+    web.add_argument(
+        "--writable", action="store_true", help="let the page write blackboard entries"
+    )
+    web.add_argument(
+        "--linger",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="keep serving this long after the tree ended (default: until interrupted)",
+    )
+
+
+def _create(args: argparse.Namespace) -> Tree:
+    setup = load_setup(args.nodes)
+    factory = BehaviorTreeFactory()
+    if setup is not None:
+        setup(factory)
+    try:
+        if args.tree is None:
+            return factory.create_tree_from_file(args.file)
+        factory.register_behavior_tree_from_file(args.file)
+        return factory.create_tree(args.tree)
+    except LogicError as error:
+        raise CommandError(f"{error} (aiobt validate {args.file} lists every error)") from None
+
+
+def _check_web(args: argparse.Namespace) -> None:
+    if args.backend != "asyncio":
+        raise CommandError("--web serves with uvicorn, which needs --backend asyncio")
+    try:
+        import uvicorn  # noqa: F401
+
+        from .. import web  # noqa: F401
+    except ImportError as error:
+        raise CommandError(f"{error}") from None
+    try:
+        loopback = ipaddress.ip_address(args.host).is_loopback
+    except ValueError:
+        loopback = args.host == "localhost"
+    if not loopback:
+        print(
+            f"aiobt run: warning: --host {args.host} serves the viewer beyond this machine",
+            file=sys.stderr,
+        )
+
+
+async def _serve(tree: Tree, args: argparse.Namespace, task_status: Any) -> None:
+    import uvicorn
+
+    from ..web import viewer
+
+    app = viewer(tree, writable=args.writable, title=f"aiobt run {args.file}")
+    config = uvicorn.Config(
+        app,
+        host=args.host,
+        port=args.port,
+        log_level="warning",
+        lifespan="off",
+        timeout_graceful_shutdown=1,
+    )
+    server = uvicorn.Server(config)
+    try:
+        async with anyio.create_task_group() as group:
+            group.start_soon(server.serve)
+            with anyio.fail_after(30):
+                while not server.started:
+                    if group.cancel_scope.cancel_called or server.should_exit:
+                        break
+                    await anyio.sleep(0.02)
+            if not server.started:
+                raise CommandError(f"the viewer could not listen on {args.host}:{args.port}")
+            port = server.servers[0].sockets[0].getsockname()[1]
+            host = f"[{args.host}]" if ":" in args.host else args.host
+            print(f"viewer: http://{host}:{port}/", file=sys.stderr, flush=True)
+            task_status.started()
+            try:
+                await anyio.sleep_forever()
+            finally:
+                app.close()
+                server.should_exit = True
+    except SystemExit:  # uvicorn exits when it cannot bind
+        raise CommandError(f"the viewer could not listen on {args.host}:{args.port}") from None
+
+
+async def _main(
+    args: argparse.Namespace, tree: Tree
+) -> tuple[NodeStatus | BehaviorTreeError, float]:
+    progress = None if args.quiet else Progress(tree, sys.stderr)
+    async with anyio.create_task_group() as group:
+        if args.web:
+            await group.start(_serve, tree, args)
+        if progress is not None:
+            group.start_soon(progress.draw)
+        started = time.monotonic()
+        try:
+            status: NodeStatus | BehaviorTreeError = await tree.tick_while_running(args.sleep)
+        except BehaviorTreeError as error:  # returned, not raised: no ExceptionGroup
+            status = error
+        finally:
+            elapsed = time.monotonic() - started
+            if progress is not None:
+                progress.finish()
+                progress.close()
+        if isinstance(status, BehaviorTreeError):
+            group.cancel_scope.cancel()
+            return status, elapsed
+        print(f"{status.name} ({tree.subtrees[0].tree_id}, {elapsed:.3f} s)", flush=True)
+        if args.web and args.linger != 0:
+            if args.linger is None:
+                print("viewer: still serving; Ctrl-C to stop", file=sys.stderr, flush=True)
+                await anyio.sleep_forever()
+            await anyio.sleep(args.linger)
+        group.cancel_scope.cancel()
+    return status, elapsed
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.web:
+        _check_web(args)
+    tree = _create(args)
+    try:
+        status, _ = anyio.run(_main, args, tree, backend=args.backend)
+    except BaseExceptionGroup as group:
+        # The viewer's server failing to start: its CommandError, alone in the group.
+        errors = group.subgroup(CommandError)
+        if errors is None:
+            raise
+        raise errors.exceptions[0] from None
+    if isinstance(status, BehaviorTreeError):
+        print(f"aiobt run: error: {status}", file=sys.stderr)
+        return EXIT_ERROR
+    return _EXIT.get(status, EXIT_SKIPPED)
