@@ -159,4 +159,7 @@ def build_graph(
     Raises:
         KeyError: no tree ``tree_id`` in the document.
     """
-    return _Builder(document, factory, expand).build(tree_id)
+    root = _Builder(document, factory, expand).build(tree_id)
+    for number, node in enumerate(root.iter_nodes(), 1):  # keys in reading order
+        node.key = f"n{number}"
+    return root

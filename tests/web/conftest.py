@@ -1,0 +1,93 @@
+"""A viewer served by uvicorn on 127.0.0.1 (a free port) in a thread with its own event loop,
+and trees whose actions wait for the test: ``Gate`` nodes end when the test opens them."""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+
+import anyio
+import pytest
+from anyio.from_thread import BlockingPortal, start_blocking_portal
+
+from aiobt import BehaviorTreeFactory, NodeStatus, Tree, TreeNode
+
+uvicorn = pytest.importorskip("uvicorn")
+web = pytest.importorskip("aiobt.web")
+
+#: Seconds any wait of these tests may take before it fails.
+WAIT = 20.0
+
+
+@dataclass
+class Gates:
+    """One event per ``Gate`` node name, created in the portal's loop."""
+
+    portal: BlockingPortal
+    events: dict[str, anyio.Event] = field(default_factory=dict)
+    lock: threading.Lock = field(default_factory=threading.Lock)
+
+    def event(self, name: str) -> anyio.Event:
+        with self.lock:
+            return self.events.setdefault(name, anyio.Event())
+
+    def open(self, name: str) -> None:
+        self.portal.call(self.event(name).set)
+
+
+@dataclass
+class Served:
+    portal: BlockingPortal
+    url: str
+    gates: Gates
+    viewer: object
+
+    def run(self, tree: Tree) -> Callable[[], NodeStatus]:
+        """Start ``tree.tick_while_running()`` in the server's loop; returns a function that
+        waits (bounded) for its result."""
+        future = self.portal.start_task_soon(tree.tick_while_running)
+
+        def result() -> NodeStatus:
+            return future.result(timeout=WAIT)
+
+        return result
+
+
+def gate_factory(gates_box: list[Gates]) -> BehaviorTreeFactory:
+    factory = BehaviorTreeFactory()
+
+    async def gate(node: TreeNode) -> None:
+        await gates_box[0].event(node.name).wait()
+
+    factory.register_simple_action("Gate", gate)
+    return factory
+
+
+@contextmanager
+def serve(make_viewer: Callable[[Gates], object]) -> Iterator[Served]:
+    """Serve ``make_viewer(gates)`` until the block ends."""
+    with start_blocking_portal("asyncio") as portal:
+        gates = Gates(portal)
+        app = make_viewer(gates)
+        config = uvicorn.Config(
+            app, host="127.0.0.1", port=0, log_level="warning", lifespan="off",
+            timeout_graceful_shutdown=1,
+        )
+        server = uvicorn.Server(config)
+        task = portal.start_task_soon(server.serve)
+
+        async def started() -> None:
+            with anyio.fail_after(WAIT):
+                while not server.started:
+                    await anyio.sleep(0.02)
+
+        portal.call(started)
+        port = server.servers[0].sockets[0].getsockname()[1]
+        try:
+            yield Served(portal, f"http://127.0.0.1:{port}/", gates, app)
+        finally:
+            app.close()  # type: ignore[attr-defined]
+            server.should_exit = True
+            task.result(timeout=WAIT)
