@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: test demo lint typecheck pytest conformance bench clean
+.PHONY: test demo lint typecheck pytest conformance bench clean system-deps
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -12,7 +12,11 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[test,bench]'
 	touch $(STAMP)
 
-test: $(STAMP) lint typecheck pytest
+test: $(STAMP) system-deps lint typecheck pytest
+
+# chromium + chromedriver for the viewer's browser tests, Graphviz for render (when root).
+system-deps:
+	bash .ci/install-browser
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check aiobt tests benchmarks examples

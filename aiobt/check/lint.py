@@ -119,7 +119,7 @@ def _assignment_in_precondition(ctx: _Context) -> None:
                         ctx.loaded.index.attribute(element, name, node.pos),
                         element.filename,
                         "assignment-in-precondition",
-                        f'{element.describe()} {name}="{value}" assigns to \'{target}\' '
+                        f"{element.describe()} {name}=\"{value}\" assigns to '{target}' "
                         f"with '{node.op}': a pre-condition only tests{hint}",
                     )
 
@@ -191,7 +191,9 @@ def _unwritten_key(ctx: _Context) -> None:
         for element, port, key in keys.reads:
             if key in keys.writes:
                 continue
-            if key.startswith("@") and (key in root_writes or key[1:] in _main_writes(per_tree, subtrees)):
+            if key.startswith("@") and (
+                key in root_writes or key[1:] in _main_writes(per_tree, subtrees)
+            ):
                 continue
             if main and f"@{key}" in root_writes:
                 continue
@@ -241,7 +243,7 @@ def _unused_model(ctx: _Context) -> None:
         if entry.kind == SUBTREE_TAG:
             if entry.node_id in called:
                 continue
-            what = f"no <SubTree ID=\"{entry.node_id}\"> refers to it"
+            what = f'no <SubTree ID="{entry.node_id}"> refers to it'
         elif entry.node_id in used:
             continue
         else:

@@ -16,7 +16,7 @@ from ..errors import LogicError
 from ..nodes.control_node import ControlNode
 from ..nodes.decorator_node import DecoratorNode
 from ..nodes.leaf import ConditionNode, SyncActionNode
-from ..nodes.tree_node import NodeConfig, TreeNode
+from ..nodes.tree_node import TreeNode
 from ..ports import (
     NO_DEFAULT,
     PortInfo,
@@ -114,5 +114,3 @@ def register_models(factory: BehaviorTreeFactory, documents: Iterable[Document])
             factory.register_node_type(entry.node_id, node_class, _ports(entry))
             added.append(entry.node_id)
     return added
-
-

@@ -36,10 +36,10 @@ from .models import register_models
 #: Registers the user's nodes on a new factory (what ``--nodes module:function`` names).
 Setup = Callable[[BehaviorTreeFactory], object]
 
-_LOCATION: Final = re.compile(r'^File "(?P<file>[^"]*)", line (?P<line>\d+)(?:, column \d+)?(?:, |: )')
-_NO_NODES_HINT: Final = (
-    "; no --nodes module was given and no <TreeNodesModel> entry declares it"
+_LOCATION: Final = re.compile(
+    r'^File "(?P<file>[^"]*)", line (?P<line>\d+)(?:, column \d+)?(?:, |: )'
 )
+_NO_NODES_HINT: Final = "; no --nodes module was given and no <TreeNodesModel> entry declares it"
 
 
 def _code(error: Exception) -> str:
@@ -220,12 +220,12 @@ def _check_trees(loaded: LoadedFile, checker: _Checker) -> None:
                 failed.add(definition.tree_id)
     main = document.main_tree_to_execute
     if main is not None and factory.tree_definition(main) is None:
-        error = LogicError(
+        missing = LogicError(
             f"main_tree_to_execute names the tree '{main}', which is not defined "
             f"(the trees: {', '.join(document.tree_ids) or 'none'})"
         )
         where = document.filename or loaded.path
-        loaded.add(index.tag(where, document.line, "root"), where, error)
+        loaded.add(index.tag(where, document.line, "root"), where, missing)
     for definition in document.trees:
         if definition.tree_id in failed:
             continue
@@ -245,4 +245,3 @@ def validate_file(path: str | Path, setup: Setup | None = None) -> list[Diagnost
         setup: registers the user's nodes (see :func:`load_file`).
     """
     return sorted(load_file(path, setup).diagnostics, key=lambda d: d.sort_key)
-

@@ -93,9 +93,7 @@ def _import(spec: str, module_name: str) -> object:
 def _function(spec: str) -> Callable[[BehaviorTreeFactory], object]:
     module_name, colon, attribute = spec.rpartition(":")
     if not colon or not module_name or not attribute:
-        raise CommandError(
-            f"--nodes {spec!r}: expected MODULE:FUNCTION, e.g. robot.nodes:register"
-        )
+        raise CommandError(f"--nodes {spec!r}: expected MODULE:FUNCTION, e.g. robot.nodes:register")
     module = _import(spec, module_name)
     function = getattr(module, attribute, None)
     if function is None:
@@ -116,13 +114,14 @@ def load_setup(specs: Sequence[str]) -> Setup | None:
         return None
 
     def setup(factory: BehaviorTreeFactory) -> None:
-        for spec, function in functions:
-            try:
+        spec = ""
+        try:
+            for spec, function in functions:  # noqa: B007 - spec names the failing one
                 function(factory)
-            except (BehaviorTreeError, TypeError, ValueError) as error:
-                raise CommandError(
-                    f"--nodes {spec!r} raised {type(error).__name__}: {error}"
-                ) from error
+        except (BehaviorTreeError, TypeError, ValueError) as error:
+            raise CommandError(
+                f"--nodes {spec!r} raised {type(error).__name__}: {error}"
+            ) from error
 
     return setup
 

@@ -57,7 +57,9 @@ class Progress(StatusChangeLogger):
 
     def line(self, elapsed: float) -> str:
         running = list(self._running.values())
-        shown = ", ".join(running[:_SHOWN]) + (f" +{len(running) - _SHOWN}" if len(running) > _SHOWN else "")
+        shown = ", ".join(running[:_SHOWN]) + (
+            f" +{len(running) - _SHOWN}" if len(running) > _SHOWN else ""
+        )
         what = f"running: {shown}" if running else "nothing running"
         return f"[{elapsed:6.1f} s] {what} | {self.finished} finished, {self.failed} failed"
 

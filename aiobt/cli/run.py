@@ -6,6 +6,7 @@ __all__ = ("DESCRIPTION", "HELP", "add_arguments", "run")
 
 import argparse
 import ipaddress
+import math
 import sys
 import time
 from typing import TYPE_CHECKING, Any, Final
@@ -111,7 +112,11 @@ def _check_web(args: argparse.Namespace) -> None:
         )
 
 
-async def _serve(tree: Tree, args: argparse.Namespace, task_status: Any) -> None:
+async def _serve(
+    tree: Tree, args: argparse.Namespace, stopped: anyio.Event, task_status: Any
+) -> None:
+    """Serve the viewer until cancelled; ``task_status.started(None)`` once it listens, or
+    ``started(message)`` and return when it cannot (no exception group to unwrap)."""
     import uvicorn
 
     from ..web import viewer
@@ -126,36 +131,46 @@ async def _serve(tree: Tree, args: argparse.Namespace, task_status: Any) -> None
         timeout_graceful_shutdown=1,
     )
     server = uvicorn.Server(config)
-    try:
-        async with anyio.create_task_group() as group:
-            group.start_soon(server.serve)
-            with anyio.fail_after(30):
-                while not server.started:
-                    if group.cancel_scope.cancel_called or server.should_exit:
-                        break
-                    await anyio.sleep(0.02)
-            if not server.started:
-                raise CommandError(f"the viewer could not listen on {args.host}:{args.port}")
-            port = server.servers[0].sockets[0].getsockname()[1]
-            host = f"[{args.host}]" if ":" in args.host else args.host
-            print(f"viewer: http://{host}:{port}/", file=sys.stderr, flush=True)
-            task_status.started()
-            try:
-                await anyio.sleep_forever()
-            finally:
-                app.close()
-                server.should_exit = True
-    except SystemExit:  # uvicorn exits when it cannot bind
-        raise CommandError(f"the viewer could not listen on {args.host}:{args.port}") from None
+
+    async def serve() -> None:
+        try:
+            await server.serve()
+        except SystemExit:  # uvicorn exits when it cannot bind (it has logged why)
+            pass
+        finally:
+            stopped.set()
+
+    async with anyio.create_task_group() as group:
+        group.start_soon(serve)
+        with anyio.move_on_after(30):
+            while not server.started and not stopped.is_set():  # noqa: ASYNC110 - uvicorn has no event
+                await anyio.sleep(0.02)
+        if not server.started:
+            group.cancel_scope.cancel()
+            task_status.started(f"the viewer could not listen on {args.host}:{args.port}")
+            return
+        port = server.servers[0].sockets[0].getsockname()[1]
+        host = f"[{args.host}]" if ":" in args.host else args.host
+        print(f"viewer: http://{host}:{port}/", file=sys.stderr, flush=True)
+        task_status.started(None)
+        try:
+            await stopped.wait()
+        finally:
+            app.close()
+            server.should_exit = True
 
 
 async def _main(
     args: argparse.Namespace, tree: Tree
-) -> tuple[NodeStatus | BehaviorTreeError, float]:
+) -> tuple[NodeStatus | BehaviorTreeError | CommandError, float]:
     progress = None if args.quiet else Progress(tree, sys.stderr)
+    server_stopped = anyio.Event()
     async with anyio.create_task_group() as group:
         if args.web:
-            await group.start(_serve, tree, args)
+            failed = await group.start(_serve, tree, args, server_stopped)
+            if failed is not None:
+                group.cancel_scope.cancel()
+                return CommandError(failed), 0.0
         if progress is not None:
             group.start_soon(progress.draw)
         started = time.monotonic()
@@ -175,8 +190,9 @@ async def _main(
         if args.web and args.linger != 0:
             if args.linger is None:
                 print("viewer: still serving; Ctrl-C to stop", file=sys.stderr, flush=True)
-                await anyio.sleep_forever()
-            await anyio.sleep(args.linger)
+            # Until the linger ends, or the server stops (uvicorn handles Ctrl-C itself).
+            with anyio.move_on_after(math.inf if args.linger is None else args.linger):
+                await server_stopped.wait()
         group.cancel_scope.cancel()
     return status, elapsed
 
@@ -185,14 +201,9 @@ def run(args: argparse.Namespace) -> int:
     if args.web:
         _check_web(args)
     tree = _create(args)
-    try:
-        status, _ = anyio.run(_main, args, tree, backend=args.backend)
-    except BaseExceptionGroup as group:
-        # The viewer's server failing to start: its CommandError, alone in the group.
-        errors = group.subgroup(CommandError)
-        if errors is None:
-            raise
-        raise errors.exceptions[0] from None
+    status, _ = anyio.run(_main, args, tree, backend=args.backend)
+    if isinstance(status, CommandError):
+        raise status
     if isinstance(status, BehaviorTreeError):
         print(f"aiobt run: error: {status}", file=sys.stderr)
         return EXIT_ERROR

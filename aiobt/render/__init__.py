@@ -27,7 +27,9 @@ FORMATS: Final = ("mermaid", "dot", "svg")
 Engine = Literal["auto", "builtin", "graphviz"]
 
 
-def render(root: DrawNode, output_format: str, *, title: str | None = None, engine: Engine = "auto") -> str:
+def render(
+    root: DrawNode, output_format: str, *, title: str | None = None, engine: Engine = "auto"
+) -> str:
     """The picture of ``root`` in ``output_format`` (``mermaid``, ``dot`` or ``svg``).
 
     For SVG, ``engine`` picks the layout: ``graphviz`` (its ``dot``), ``builtin`` (pure

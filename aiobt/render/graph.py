@@ -101,7 +101,11 @@ class _Builder:
         else:
             kind = manifest.node_type if manifest is not None else NodeType.UNDEFINED
         node = DrawNode(
-            f"n{self.count}", element.node_id, element.name, kind, line=element.line,
+            f"n{self.count}",
+            element.node_id,
+            element.name,
+            kind,
+            line=element.line,
             subtree_id=element.subtree_id,
         )
         for attribute, value in element.attributes:

@@ -46,8 +46,7 @@ def to_mermaid(root: DrawNode, title: str | None = None) -> str:
             lines.append(f"{pad}end")
             continue
         lines.append(f"{pad}{_shape(node)}:::{KIND_NAMES[node.kind]}")
-        for child in node.children:
-            edges.append(f"  {node.key} --> {child.key}")
+        edges.extend(f"  {node.key} --> {child.key}" for child in node.children)
         if node.expanded:
             child = node.children[0]
             lines.append(f'{pad}subgraph {node.key}_tree ["{_escape(node.subtree_id or "")}"]')

@@ -33,14 +33,14 @@ def to_svg(root: DrawNode, title: str | None = None) -> str:
         out.append(f"<title>{escape(title)}</title>")
     out.append('<rect width="100%" height="100%" fill="#ffffff"/>')
     out.append(f'<g transform="translate({_f(_MARGIN)},{_f(_MARGIN)})">')
-    for frame in placed.frames:
-        out.append(
-            f'<g class="frame"><rect x="{_f(frame.x)}" y="{_f(frame.y)}" '
-            f'width="{_f(frame.width)}" height="{_f(frame.height)}" rx="8" fill="none" '
-            'stroke="#999999" stroke-dasharray="5,4"/>'
-            f'<text x="{_f(frame.x + 8)}" y="{_f(frame.y + 13)}" fill="#777777" '
-            f'font-size="11">{escape(clip(frame.label))}</text></g>'
-        )
+    out.extend(
+        f'<g class="frame"><rect x="{_f(frame.x)}" y="{_f(frame.y)}" '
+        f'width="{_f(frame.width)}" height="{_f(frame.height)}" rx="8" fill="none" '
+        'stroke="#999999" stroke-dasharray="5,4"/>'
+        f'<text x="{_f(frame.x + 8)}" y="{_f(frame.y + 13)}" fill="#777777" '
+        f'font-size="11">{escape(clip(frame.label))}</text></g>'
+        for frame in placed.frames
+    )
     where = {id(box.node): box for box in placed.boxes}
     for box in placed.boxes:
         for child in box.node.children:
@@ -52,8 +52,7 @@ def to_svg(root: DrawNode, title: str | None = None) -> str:
                 f'<path d="M{_f(x1)},{_f(y1)} C{_f(x1)},{_f(mid)} {_f(x2)},{_f(mid)} '
                 f'{_f(x2)},{_f(y2)}" fill="none" stroke="#777777" stroke-width="1.2"/>'
             )
-    for box in placed.boxes:
-        out.append(_box(box.node, box.x, box.y, box.width, box.height))
+    out.extend(_box(box.node, box.x, box.y, box.width, box.height) for box in placed.boxes)
     out.append("</g></svg>")
     return "\n".join(out) + "\n"
 

@@ -37,7 +37,7 @@ _MEDIA: Final = {".html": "text/html", ".js": "text/javascript", ".css": "text/c
 
 
 def _static(name: str) -> bytes:
-    return resources.files("aiobt.web").joinpath("static", name).read_bytes()
+    return resources.files("aiobt.web").joinpath("static").joinpath(name).read_bytes()
 
 
 def _event(kind: str, data: object) -> str:
@@ -141,7 +141,11 @@ class Viewer:
             body = await request.json()
         except ValueError:
             return JSONResponse({"error": "the body must be JSON"}, status_code=400)
-        if not isinstance(body, dict) or not isinstance(body.get("key"), str) or "value" not in body:
+        if (
+            not isinstance(body, dict)
+            or not isinstance(body.get("key"), str)
+            or "value" not in body
+        ):
             return JSONResponse(
                 {"error": 'expected {"key": "...", "value": ..., "scope": 0}'}, status_code=400
             )
@@ -193,7 +197,7 @@ class Viewer:
                     text = json.dumps(feed.blackboards(), separators=(",", ":"))
                     if text != boards[index]:
                         boards[index] = text
-                        yield f"event: blackboard\ndata: {{\"tree\":{index},\"scopes\":{text}}}\n\n"
+                        yield f'event: blackboard\ndata: {{"tree":{index},"scopes":{text}}}\n\n'
             first = False
             if now - since_beat >= HEARTBEAT_INTERVAL:
                 since_beat = now

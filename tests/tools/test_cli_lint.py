@@ -29,7 +29,7 @@ def test_lint_text_messages() -> None:
     done = run_aiobt("lint", "lint.xml", "--disable", "unwritten-key,undeclared-subtree-port")
     assert done.stdout.splitlines() == [
         'File "lint.xml", line 5, column 42: warning [assignment-in-precondition]: <Wait> '
-        '_skipIf="armed = true" assigns to \'armed\' with \'=\': a pre-condition only tests '
+        "_skipIf=\"armed = true\" assigns to 'armed' with '=': a pre-condition only tests "
         "(did you mean '=='?)",
         '          <Wait seconds="0.1" _skipIf="armed = true"/>',
         "                                             ^",

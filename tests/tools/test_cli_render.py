@@ -27,7 +27,9 @@ def test_render_mermaid_shows_kinds_ports_conditions_and_expanded_subtrees() -> 
     assert '  n5["<b>Measure</b><br/>distance → {distance}"]:::action' in lines
     assert '  n7[["<b>SubTree: Dock</b><br/>station = {goal}"]]:::subtree' in lines
     assert '  subgraph n7_tree ["Dock"]' in lines
-    assert '    n8["<b>Wait</b><br/>seconds ← 0.05<br/>_onSuccess: docked := true"]:::action' in lines
+    assert (
+        '    n8["<b>Wait</b><br/>seconds ← 0.05<br/>_onSuccess: docked := true"]:::action' in lines
+    )
     assert "  n7 --> n8" in lines
 
 

@@ -4,6 +4,7 @@ and the viewer it serves with --web (on 127.0.0.1, bounded waits)."""
 from __future__ import annotations
 
 import re
+import socket
 import subprocess
 import sys
 import time
@@ -39,7 +40,9 @@ def test_run_prints_the_result_and_exits_with_its_status(tree: str, status: str,
 def test_run_progress_line_names_the_running_actions() -> None:
     done = run_aiobt("run", "run.xml", "--nodes", NODES)
     lines = done.stderr.splitlines()
-    assert re.fullmatch(r"\[ +\d+\.\d s\] (running: .+|nothing running) \| \d+ finished, \d+ failed", lines[0])
+    assert re.fullmatch(
+        r"\[ +\d+\.\d s\] (running: .+|nothing running) \| \d+ finished, \d+ failed", lines[0]
+    )
 
 
 def test_run_quiet_on_trio() -> None:
@@ -80,7 +83,9 @@ def test_run_web_needs_asyncio() -> None:
 
 
 @pytest.fixture
-def gated(tmp_path: Path, request: pytest.FixtureRequest) -> Iterator[tuple[subprocess.Popen[str], Path, str]]:
+def gated(
+    tmp_path: Path, request: pytest.FixtureRequest
+) -> Iterator[tuple[subprocess.Popen[str], Path, str]]:
     """``aiobt run --web`` of a tree waiting for a file; yields the process, that file and
     the viewer's URL."""
     gate = tmp_path / "gate"
@@ -89,9 +94,25 @@ def gated(tmp_path: Path, request: pytest.FixtureRequest) -> Iterator[tuple[subp
     log = tmp_path / "stderr.txt"
     with log.open("w") as stderr:
         process = subprocess.Popen(
-            [sys.executable, "-m", "aiobt", "run", str(tree), "--nodes", NODES, "--web",
-             "--port", "0", "--linger", "0", *getattr(request, "param", ("--quiet",))],
-            stdout=subprocess.PIPE, stderr=stderr, text=True, cwd=DATA,
+            [
+                sys.executable,
+                "-m",
+                "aiobt",
+                "run",
+                str(tree),
+                "--nodes",
+                NODES,
+                "--web",
+                "--port",
+                "0",
+                "--linger",
+                "0",
+                *getattr(request, "param", ("--quiet",)),
+            ],
+            stdout=subprocess.PIPE,
+            stderr=stderr,
+            text=True,
+            cwd=DATA,
         )
     try:
         url = None
@@ -119,7 +140,11 @@ def test_run_web_serves_the_running_tree_read_only(
     with httpx.Client(base_url=url, timeout=10) as client:
         trees = client.get("api/trees").json()
         assert trees["writable"] is False
-        assert [n["path"] for n in trees["trees"][0]["nodes"]] == ["Sequence::1", "Script::2", "gate"]
+        assert [n["path"] for n in trees["trees"][0]["nodes"]] == [
+            "Sequence::1",
+            "Script::2",
+            "gate",
+        ]
         board = client.get("api/trees/0/blackboard").json()
         assert board[0]["entries"] == {"answer": 42}
         refused = client.post("api/trees/0/blackboard", json={"key": "x", "value": 1})
@@ -136,7 +161,7 @@ def test_run_web_serves_the_running_tree_read_only(
 def test_run_web_writable_writes_the_blackboard(
     gated: tuple[subprocess.Popen[str], Path, str],
 ) -> None:
-    process, gate, url = gated
+    _, _, url = gated
     with httpx.Client(base_url=url, timeout=10) as client:
         assert client.get("api/trees").json()["writable"] is True
         written = client.post("api/trees/0/blackboard", json={"key": "answer", "value": 7})
@@ -144,3 +169,16 @@ def test_run_web_writable_writes_the_blackboard(
         assert client.get("api/trees/0/blackboard").json()[0]["entries"] == {"answer": 7}
         clash = client.post("api/trees/0/blackboard", json={"key": "answer", "value": "seven"})
         assert clash.status_code == 409
+
+
+def test_run_web_port_in_use_exits_2() -> None:
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        done = run_aiobt("run", "run.xml", "--nodes", NODES, "--web", "--port", str(port))
+    assert done.returncode == 2
+    assert done.stdout == ""
+    assert done.stderr.endswith(
+        f"aiobt run: error: the viewer could not listen on 127.0.0.1:{port}\n"
+    )

@@ -31,7 +31,7 @@ def test_validate_errors_every_error_with_line_column_and_caret() -> None:
         'and value "soon" can not be converted to int (Can\'t convert string [soon] to integer)',
         '          <Sleep msec="soon"/>',
         "                 ^",
-        'File "errors.xml", line 8, column 40: error [script-syntax]: expected \')\' (got end of '
+        "File \"errors.xml\", line 8, column 40: error [script-syntax]: expected ')' (got end of "
         'input) (in <AlwaysSuccess> _skipIf="a < (b")',
         '          <AlwaysSuccess _skipIf="a &lt; (b"/>',
         "                                           ^",
@@ -67,9 +67,9 @@ def test_validate_json_lists_every_file(data: Path) -> None:
     done = run_aiobt("validate", "good.xml", "malformed.xml", "--format", "json", "--nodes", NODES)
     assert done.returncode == 1
     assert done.stderr == ""
-    assert [(d["filename"], d["line"], d["column"], d["code"]) for d in json.loads(done.stdout)] == [
-        ("malformed.xml", 4, 18, "xml")
-    ]
+    assert [
+        (d["filename"], d["line"], d["column"], d["code"]) for d in json.loads(done.stdout)
+    ] == [("malformed.xml", 4, 18, "xml")]
 
 
 def test_validate_github_annotations() -> None:

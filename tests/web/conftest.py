@@ -7,6 +7,7 @@ import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from typing import Any
 
 import anyio
 import pytest
@@ -42,7 +43,7 @@ class Served:
     portal: BlockingPortal
     url: str
     gates: Gates
-    viewer: object
+    viewer: Any  # the app served: a Viewer, or a Starlette app mounting one
 
     def run(self, tree: Tree) -> Callable[[], NodeStatus]:
         """Start ``tree.tick_while_running()`` in the server's loop; returns a function that
@@ -72,7 +73,11 @@ def serve(make_viewer: Callable[[Gates], object]) -> Iterator[Served]:
         gates = Gates(portal)
         app = make_viewer(gates)
         config = uvicorn.Config(
-            app, host="127.0.0.1", port=0, log_level="warning", lifespan="off",
+            app,
+            host="127.0.0.1",
+            port=0,
+            log_level="warning",
+            lifespan="off",
             timeout_graceful_shutdown=1,
         )
         server = uvicorn.Server(config)
@@ -80,7 +85,7 @@ def serve(make_viewer: Callable[[Gates], object]) -> Iterator[Served]:
 
         async def started() -> None:
             with anyio.fail_after(WAIT):
-                while not server.started:
+                while not server.started:  # noqa: ASYNC110 - uvicorn offers no event
                     await anyio.sleep(0.02)
 
         portal.call(started)

@@ -193,7 +193,7 @@ def test_adding_a_tree_tells_open_pages() -> None:
             stream = events(response)
             assert next(stream)[0] == "state"
             extra = gate_factory(box).create_tree_from_text(wrap_main("<AlwaysSuccess/>"))
-            served.portal.call(lambda: viewer.add_tree(extra, "extra"))  # type: ignore[attr-defined]
+            served.portal.call(viewer.add_tree, extra, "extra")
             kinds = [kind for kind, _ in stream]
             assert kinds[-1] == "trees"
         assert [t["label"] for t in client.get("api/trees").json()["trees"]] == ["Main", "extra"]

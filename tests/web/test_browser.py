@@ -175,7 +175,9 @@ def test_several_trees_subtrees_fold_and_writes(browser: Any) -> None:
         form.find_element(By.NAME, "value").send_keys("0.75")
         form.find_element(By.CSS_SELECTOR, "button").click()
         WebDriverWait(browser, WAIT).until(
-            lambda d: d.find_elements(By.CSS_SELECTOR, 'section.tree[data-tree="0"] tr[data-key="battery"]')
+            lambda d: d.find_elements(
+                By.CSS_SELECTOR, 'section.tree[data-tree="0"] tr[data-key="battery"]'
+            )
         )
         row = first.find_element(By.CSS_SELECTOR, 'tr[data-key="battery"]')
         assert row.find_element(By.CSS_SELECTOR, "td.value").text == "0.75"

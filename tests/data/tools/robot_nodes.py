@@ -6,8 +6,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import anyio
 
 from aiobt import BehaviorTreeFactory, TreeNode, input_port, output_port
@@ -18,9 +16,9 @@ async def _wait(node: TreeNode) -> None:
 
 
 async def _wait_file(node: TreeNode) -> None:
-    path = Path(str(node.get_input("path")))
+    path = anyio.Path(str(node.get_input("path")))
     with anyio.fail_after(30):
-        while not path.exists():
+        while not await path.exists():  # noqa: ASYNC110 - another process creates the file
             await anyio.sleep(0.02)
 
 
