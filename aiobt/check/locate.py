@@ -173,6 +173,7 @@ class SourceIndex:
     ) -> Position:
         """The attribute of ``element`` that ``message`` names (``[port]``, ``"port"`` or
         ``port="``), or the element itself when it names none."""
+        message = message.replace(element.describe(), "")  # its own name="..." is no port
         for name in names:
             if f"[{name}]" in message or f'"{name}"' in message or f'{name}="' in message:
                 return self.attribute(element, name)
