@@ -173,5 +173,5 @@ def test_unused_subtree_model_entry(tmp_path: Path) -> None:
 
 
 def test_unknown_rule_is_a_value_error(tmp_path: Path) -> None:
-    with pytest.raises(ValueError, match="^unknown lint rule\\(s\\): nope \\(rules: "):
+    with pytest.raises(ValueError, match=r"^unknown lint rule\(s\): nope \(rules: "):
         lint_file(_write(tmp_path, "<AlwaysSuccess/>"), disable={"nope"})

@@ -54,7 +54,7 @@ def test_layout_boxes_never_overlap_and_frames_hold_their_boxes(main: str) -> No
     placed = layout(root)
     rects = [(b.x, b.y, b.width, b.height) for b in placed.boxes]
     for i, first in enumerate(rects):
-        assert 0 <= first[0] and first[0] + first[2] <= placed.width + 1e-6
+        assert first[0] >= 0 and first[0] + first[2] <= placed.width + 1e-6
         for second in rects[i + 1 :]:
             assert not _overlap(first, second)
     where = {id(b.node): b for b in placed.boxes}

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import anyio
+import anyio.lowlevel
 import pytest
 
 from aiobt import BehaviorTreeFactory, NodeStatus, TreeNode
@@ -17,7 +18,7 @@ def _tree() -> tuple[BehaviorTreeFactory, TreeFeed]:
     factory = BehaviorTreeFactory()
 
     async def act(node: TreeNode) -> None:
-        await anyio.sleep(0)
+        await anyio.lowlevel.checkpoint()
 
     factory.register_simple_action("Act", act)
     tree = factory.create_tree_from_text(XML)
