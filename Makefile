@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: test demo lint typecheck pytest conformance bench clean system-deps
+.PHONY: test demo lint typecheck pytest conformance bench clean system-deps docs-images
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -30,6 +30,11 @@ pytest: $(STAMP)
 
 conformance: $(STAMP)
 	$(PY) ../shared/conformance/run_aiobt.py
+
+# The pictures of docs/tools.md: the rendered tree, and the viewer as the browser test sees it.
+docs-images: $(STAMP) system-deps
+	$(PY) -m aiobt render docs/trees/patrol.xml --format svg --engine builtin -o docs/images/patrol.svg
+	AIOBT_UPDATE_DOCS=1 $(PY) -m pytest -q tests/web/test_browser.py -k colours
 
 demo: $(STAMP)
 	$(PY) examples/demo.py

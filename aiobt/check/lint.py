@@ -6,7 +6,8 @@ Rules (their codes):
   pre-condition should only test.
 * ``unwritten-key``: an input port reads ``{key}`` that nothing in the tree writes (no output
   port, script, SubTree remapping or ``<TreeNodesModel>`` SubTree port): unless the
-  application sets it before the run, the read fails.
+  application sets it before the run, the read fails. A SubTree's remapping counts as a read
+  when its ``<TreeNodesModel>`` entry declares the port an ``input_port``, else as a write.
 * ``unreachable-child``: the children after an ``AlwaysSuccess`` / ``ForceSuccess`` of a
   Fallback (after an ``AlwaysFailure`` / ``ForceFailure`` of a Sequence) never run.
 * ``unused-model``: a ``<TreeNodesModel>`` entry that no tree of the file uses.
@@ -167,12 +168,17 @@ def _subtree_keys(
 ) -> None:
     inner = per_tree.get(element.subtree_id or "")
     autoremap = (element.get(_AUTOREMAP) or "").strip() in _TRUE
+    declared = ctx.document.subtree_ports(element.subtree_id or "")
     for name, value in element.attributes:
         if not is_valid_port_name(name):
             continue
         key = blackboard_key(name, value)
         if key is not None:
-            keys.writes.add(key)  # the subtree may write it back through the remapping
+            port = declared.get(name)
+            if port is not None and port.direction == "input":
+                keys.reads.append((element, name, key))
+            else:  # an output, or undeclared: the subtree may write it back
+                keys.writes.add(key)
         if inner is not None:
             inner.writes.add(name)
     if inner is not None:

@@ -78,6 +78,13 @@ class DrawNode:
             stack.extend(reversed(node.children))
 
 
+_MODEL_DIRECTIONS: Final = {
+    "input": PortDirection.INPUT,
+    "output": PortDirection.OUTPUT,
+    "inout": PortDirection.INOUT,
+}
+
+
 def default_tree_id(document: Document) -> str | None:
     """``main_tree_to_execute``, else the first tree of the document."""
     if document.main_tree_to_execute is not None:
@@ -115,7 +122,8 @@ class _Builder:
                 info = manifest.port(attribute) if manifest is not None else None
                 direction = info.direction if info is not None else None
                 if element.is_subtree:
-                    direction = None
+                    model = self.document.subtree_ports(element.subtree_id or "").get(attribute)
+                    direction = _MODEL_DIRECTIONS.get(model.direction) if model else None
                 node.ports.append((attribute, value, direction))
         return node
 

@@ -25,7 +25,7 @@ def test_render_mermaid_shows_kinds_ports_conditions_and_expanded_subtrees() -> 
     assert '  n1["<b>Sequence</b><br/>#quot;mission#quot;"]:::control' in lines
     assert '  n3["<b>Wait</b><br/>seconds ← 0.05<br/>_skipIf: goal == 0"]:::action' in lines
     assert '  n5["<b>Measure</b><br/>distance → {distance}"]:::action' in lines
-    assert '  n7[["<b>SubTree: Dock</b><br/>station = {goal}"]]:::subtree' in lines
+    assert '  n7[["<b>SubTree: Dock</b><br/>station ← {goal}"]]:::subtree' in lines
     assert '  subgraph n7_tree ["Dock"]' in lines
     assert (
         '    n8["<b>Wait</b><br/>seconds ← 0.05<br/>_onSuccess: docked := true"]:::action' in lines

@@ -126,3 +126,19 @@ def test_long_lines_are_cut() -> None:
         for t in ElementTree.fromstring(to_svg(root)).iter("{http://www.w3.org/2000/svg}text")
     ]
     assert texts[1] is not None and len(texts[1]) == 60 and texts[1].endswith("…")
+
+
+def test_the_picture_in_the_docs_is_current() -> None:
+    """docs/images/patrol.svg is `aiobt render docs/trees/patrol.xml --format svg --engine
+    builtin` (regenerate it with `make docs-images`)."""
+    from pathlib import Path
+
+    from aiobt.check.models import register_models
+
+    docs = Path(__file__).resolve().parents[2] / "docs"
+    document = read_text((docs / "trees" / "patrol.xml").read_text())
+    factory = BehaviorTreeFactory()
+    register_models(factory, [document])
+    root = build_graph(document, factory, "Patrol")
+    expected = render(root, "svg", title="Patrol", engine="builtin")
+    assert (docs / "images" / "patrol.svg").read_text() == expected
