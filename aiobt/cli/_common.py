@@ -14,6 +14,7 @@ __all__ = (
     "add_check_arguments",
     "add_nodes_argument",
     "load_setup",
+    "new_factory",
     "print_diagnostics",
     "run_check",
     "summary",
@@ -124,6 +125,19 @@ def load_setup(specs: Sequence[str]) -> Setup | None:
             ) from error
 
     return setup
+
+
+def new_factory(specs: Sequence[str]) -> tuple[BehaviorTreeFactory, bool]:
+    """A factory with the nodes ``--nodes`` registers, and whether any ``--nodes`` was given.
+
+    Raises:
+        CommandError: as :func:`load_setup`, or a registration function that fails.
+    """
+    setup = load_setup(specs)
+    factory = BehaviorTreeFactory()
+    if setup is not None:
+        setup(factory)
+    return factory, setup is not None
 
 
 def print_diagnostics(

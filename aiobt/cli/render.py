@@ -11,10 +11,9 @@ from typing import Final
 
 from ..check.models import register_models
 from ..errors import XMLError
-from ..factory import BehaviorTreeFactory
 from ..render import FORMATS, GraphvizError, build_graph, default_tree_id, render
 from ..xml.reader import read_file
-from ._common import EXIT_OK, CommandError, add_nodes_argument, load_setup
+from ._common import EXIT_OK, CommandError, add_nodes_argument, new_factory
 
 HELP: Final = "draw a tree as Mermaid, Graphviz DOT or SVG"
 DESCRIPTION: Final = (
@@ -44,15 +43,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    setup = load_setup(args.nodes)
-    factory = BehaviorTreeFactory()
-    if setup is not None:
-        setup(factory)
+    factory, registered = new_factory(args.nodes)
     try:
         document = read_file(args.file, limits=factory.reader_limits)
     except XMLError as error:
         raise CommandError(str(error)) from None
-    if setup is None:
+    if not registered:
         register_models(factory, [document])
     tree_id = args.tree if args.tree is not None else default_tree_id(document)
     if tree_id is None or document.tree(tree_id) is None:

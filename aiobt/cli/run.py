@@ -14,7 +14,6 @@ from typing import TYPE_CHECKING, Any, Final
 import anyio
 
 from ..errors import BehaviorTreeError, LogicError
-from ..factory import BehaviorTreeFactory
 from ..status import NodeStatus
 from ._common import (
     EXIT_ERROR,
@@ -23,7 +22,7 @@ from ._common import (
     EXIT_SKIPPED,
     CommandError,
     add_nodes_argument,
-    load_setup,
+    new_factory,
 )
 from ._progress import Progress
 
@@ -79,10 +78,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _create(args: argparse.Namespace) -> Tree:
-    setup = load_setup(args.nodes)
-    factory = BehaviorTreeFactory()
-    if setup is not None:
-        setup(factory)
+    factory, _ = new_factory(args.nodes)
     try:
         if args.tree is None:
             return factory.create_tree_from_file(args.file)

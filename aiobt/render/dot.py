@@ -9,7 +9,7 @@ import subprocess
 from typing import Final
 
 from ._style import KIND_COLOURS
-from .graph import DrawNode
+from .graph import DrawNode, walk
 
 _FONT: Final = "Helvetica"
 #: Seconds Graphviz gets for one picture.
@@ -46,10 +46,8 @@ def to_dot(root: DrawNode, title: str | None = None) -> str:
         '  edge [color="#666666", arrowsize=0.6];',
     ]
     edges: list[str] = []
-    stack: list[tuple[DrawNode | None, int]] = [(root, 1)]
-    while stack:
-        node, depth = stack.pop()
-        pad = "  " * depth
+    for node, level in walk(root):
+        pad = "  " * level
         if node is None:
             lines.append(f"{pad}}}")
             continue
@@ -64,10 +62,6 @@ def to_dot(root: DrawNode, title: str | None = None) -> str:
                 f'{pad}  label={_quoted(node.subtree_id or "")}; style="dashed,rounded"; '
                 'color="#999999"; fontsize=10;'
             )
-            stack.append((None, depth))
-            stack.append((node.children[0], depth + 1))
-        else:
-            stack.extend((child, depth) for child in reversed(node.children))
     return "\n".join([*lines, *edges, "}"]) + "\n"
 
 

@@ -3,7 +3,7 @@ node kinds, ports and pre/post conditions; SubTrees expanded in place or collaps
 
 from __future__ import annotations
 
-__all__ = ("DrawNode", "build_graph", "default_tree_id")
+__all__ = ("DrawNode", "build_graph", "default_tree_id", "walk")
 
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -175,3 +175,20 @@ def build_graph(
     for number, node in enumerate(root.iter_nodes(), 1):  # keys in reading order
         node.key = f"n{number}"
     return root
+
+
+def walk(root: DrawNode) -> Iterator[tuple[DrawNode | None, int]]:
+    """Every box with its nesting level (1 at the top), in reading order, for writers of
+    nested blocks: an expanded SubTree's tree follows the SubTree one level deeper, then
+    ``(None, level)`` closes that block. Iterative: any depth."""
+    stack: list[tuple[DrawNode | None, int]] = [(root, 1)]
+    while stack:
+        node, level = stack.pop()
+        yield node, level
+        if node is None:
+            continue
+        if node.expanded:
+            stack.append((None, level))
+            stack.append((node.children[0], level + 1))
+        else:
+            stack.extend((child, level) for child in reversed(node.children))

@@ -7,7 +7,7 @@ __all__ = ("to_mermaid",)
 from typing import Final
 
 from ._style import KIND_COLOURS, KIND_NAMES
-from .graph import DrawNode
+from .graph import DrawNode, walk
 
 #: Mermaid's entity codes for what would end a label or start markup.
 _ESCAPES: Final = {"#": "#35;", '"': "#quot;", "&": "#amp;", "<": "#lt;", ">": "#gt;"}
@@ -37,21 +37,13 @@ def to_mermaid(root: DrawNode, title: str | None = None) -> str:
     for kind, colour in KIND_COLOURS.items():
         lines.append(f"  classDef {KIND_NAMES[kind]} fill:{colour},stroke:#555,color:#111")
     edges: list[str] = []
-    # ("node", box, indent) or ("end", None, indent): subgraph blocks opened and closed.
-    stack: list[tuple[DrawNode | None, int]] = [(root, 1)]
-    while stack:
-        node, depth = stack.pop()
-        pad = "  " * depth
+    for node, level in walk(root):
+        pad = "  " * level
         if node is None:
             lines.append(f"{pad}end")
             continue
         lines.append(f"{pad}{_shape(node)}:::{KIND_NAMES[node.kind]}")
         edges.extend(f"  {node.key} --> {child.key}" for child in node.children)
         if node.expanded:
-            child = node.children[0]
             lines.append(f'{pad}subgraph {node.key}_tree ["{_escape(node.subtree_id or "")}"]')
-            stack.append((None, depth))
-            stack.append((child, depth + 1))
-        else:
-            stack.extend((child, depth) for child in reversed(node.children))
     return "\n".join([*lines, *edges]) + "\n"

@@ -24,9 +24,9 @@ WAIT = 20.0
 
 @dataclass
 class Gates:
-    """One event per ``Gate`` node name, created in the portal's loop."""
+    """One event per ``Gate`` node name, created in the server's loop when first used."""
 
-    portal: BlockingPortal
+    portal: BlockingPortal | None = None
     events: dict[str, anyio.Event] = field(default_factory=dict)
     lock: threading.Lock = field(default_factory=threading.Lock)
 
@@ -35,7 +35,18 @@ class Gates:
             return self.events.setdefault(name, anyio.Event())
 
     def open(self, name: str) -> None:
+        assert self.portal is not None
         self.portal.call(self.event(name).set)
+
+    def factory(self) -> BehaviorTreeFactory:
+        """A factory with ``Gate``: an action that ends when the test opens it."""
+        factory = BehaviorTreeFactory()
+
+        async def gate(node: TreeNode) -> None:
+            await self.event(node.name).wait()
+
+        factory.register_simple_action("Gate", gate)
+        return factory
 
 
 @dataclass
@@ -43,7 +54,7 @@ class Served:
     portal: BlockingPortal
     url: str
     gates: Gates
-    viewer: Any  # the app served: a Viewer, or a Starlette app mounting one
+    app: Any  # a Viewer, or a Starlette app mounting one
 
     def run(self, tree: Tree) -> Callable[[], NodeStatus]:
         """Start ``tree.tick_while_running()`` in the server's loop; returns a function that
@@ -56,22 +67,12 @@ class Served:
         return result
 
 
-def gate_factory(gates_box: list[Gates]) -> BehaviorTreeFactory:
-    factory = BehaviorTreeFactory()
-
-    async def gate(node: TreeNode) -> None:
-        await gates_box[0].event(node.name).wait()
-
-    factory.register_simple_action("Gate", gate)
-    return factory
-
-
 @contextmanager
-def serve(make_viewer: Callable[[Gates], object]) -> Iterator[Served]:
-    """Serve ``make_viewer(gates)`` until the block ends."""
+def serve(app: Any, gates: Gates, close: Callable[[], None] | None = None) -> Iterator[Served]:
+    """Serve ``app`` on 127.0.0.1 until the block ends; ``close`` (default ``app.close``)
+    ends the viewer's streams first, so the server stops at once."""
     with start_blocking_portal("asyncio") as portal:
-        gates = Gates(portal)
-        app = make_viewer(gates)
+        gates.portal = portal
         config = uvicorn.Config(
             app,
             host="127.0.0.1",
@@ -93,6 +94,6 @@ def serve(make_viewer: Callable[[Gates], object]) -> Iterator[Served]:
         try:
             yield Served(portal, f"http://127.0.0.1:{port}/", gates, app)
         finally:
-            app.close()  # type: ignore[attr-defined]
+            (close or app.close)()
             server.should_exit = True
             task.result(timeout=WAIT)

@@ -12,7 +12,7 @@ import pytest
 from aiobt import NodeStatus
 from aiobt.testing import wrap_main
 
-from .conftest import WAIT, Gates, gate_factory, serve, web
+from .conftest import WAIT, Gates, Served, serve, web
 
 MAIN = """<root BTCPP_format="4" main_tree_to_execute="Main">
   <BehaviorTree ID="Main">
@@ -40,17 +40,17 @@ def events(response: httpx.Response, limit: int = 200) -> Iterator[tuple[str, di
                 return
 
 
+def _client(served: Served) -> httpx.Client:
+    return httpx.Client(base_url=served.url, timeout=WAIT)
+
+
 def test_page_assets_and_trees() -> None:
-    box: list[Gates] = []
-
-    def make(gates: Gates) -> object:
-        box.append(gates)
-        factory = gate_factory(box)
-        first = factory.create_tree_from_text(MAIN)
-        second = factory.create_tree_from_text(wrap_main("<AlwaysSuccess/>"))
-        return web.viewer(first, second, title="Robots & <co>")
-
-    with serve(make) as served, httpx.Client(base_url=served.url, timeout=WAIT) as client:
+    gates = Gates()
+    factory = gates.factory()
+    first = factory.create_tree_from_text(MAIN)
+    second = factory.create_tree_from_text(wrap_main("<AlwaysSuccess/>"))
+    app = web.viewer(first, second, title="Robots & <co>")
+    with serve(app, gates) as served, _client(served) as client:
         page = client.get("")
         assert "<title>Robots &amp; &lt;co&gt;</title>" in page.text
         assert client.get("static/viewer.js").headers["content-type"].startswith("text/javascript")
@@ -72,16 +72,10 @@ def test_page_assets_and_trees() -> None:
 
 
 def test_stream_sends_the_state_then_each_change() -> None:
-    box: list[Gates] = []
-    trees = []
-
-    def make(gates: Gates) -> object:
-        box.append(gates)
-        trees.append(gate_factory(box).create_tree_from_text(MAIN))
-        return web.viewer(trees[0])
-
-    with serve(make) as served, httpx.Client(base_url=served.url, timeout=WAIT) as client:
-        result = served.run(trees[0])
+    gates = Gates()
+    tree = gates.factory().create_tree_from_text(MAIN)
+    with serve(web.viewer(tree), gates) as served, _client(served) as client:
+        result = served.run(tree)
         with client.stream("GET", "api/events") as response:
             assert response.headers["content-type"].startswith("text/event-stream")
             stream = events(response)
@@ -113,13 +107,9 @@ def test_stream_sends_the_state_then_each_change() -> None:
 
 
 def test_writes_refused_unless_writable() -> None:
-    box: list[Gates] = []
-
-    def make(gates: Gates) -> object:
-        box.append(gates)
-        return web.viewer(gate_factory(box).create_tree_from_text(MAIN))
-
-    with serve(make) as served, httpx.Client(base_url=served.url, timeout=WAIT) as client:
+    gates = Gates()
+    app = web.viewer(gates.factory().create_tree_from_text(MAIN))
+    with serve(app, gates) as served, _client(served) as client:
         refused = client.post("api/trees/0/blackboard", json={"key": "x", "value": 1})
         assert (refused.status_code, refused.json()) == (
             403,
@@ -128,16 +118,10 @@ def test_writes_refused_unless_writable() -> None:
 
 
 def test_writable_viewer_writes_and_checks_types() -> None:
-    box: list[Gates] = []
-    trees = []
-
-    def make(gates: Gates) -> object:
-        box.append(gates)
-        trees.append(gate_factory(box).create_tree_from_text(MAIN))
-        return web.viewer(trees[0], writable=True)
-
-    with serve(make) as served, httpx.Client(base_url=served.url, timeout=WAIT) as client:
-        result = served.run(trees[0])
+    gates = Gates()
+    tree = gates.factory().create_tree_from_text(MAIN)
+    with serve(web.viewer(tree, writable=True), gates) as served, _client(served) as client:
+        result = served.run(tree)
         assert client.post("api/trees/0/blackboard", json={"key": "n", "value": 3}).json() == {
             "ok": True
         }
@@ -164,16 +148,10 @@ def test_mounted_under_a_prefix() -> None:
     from starlette.applications import Starlette
     from starlette.routing import Mount
 
-    box: list[Gates] = []
-
-    def make(gates: Gates) -> object:
-        box.append(gates)
-        viewer = web.viewer(gate_factory(box).create_tree_from_text(MAIN))
-        app = Starlette(routes=[Mount("/bt", app=viewer)])
-        app.close = viewer.close  # type: ignore[attr-defined]
-        return app
-
-    with serve(make) as served, httpx.Client(base_url=served.url, timeout=WAIT) as client:
+    gates = Gates()
+    viewer = web.viewer(gates.factory().create_tree_from_text(MAIN))
+    app = Starlette(routes=[Mount("/bt", app=viewer)])
+    with serve(app, gates, viewer.close) as served, _client(served) as client:
         assert client.get("bt", follow_redirects=True).url.path == "/bt/"
         assert 'href="static/viewer.css"' in client.get("bt/").text
         assert client.get("bt/static/viewer.js").status_code == 200
@@ -181,18 +159,14 @@ def test_mounted_under_a_prefix() -> None:
 
 
 def test_adding_a_tree_tells_open_pages() -> None:
-    box: list[Gates] = []
-
-    def make(gates: Gates) -> object:
-        box.append(gates)
-        return web.viewer(gate_factory(box).create_tree_from_text(MAIN))
-
-    with serve(make) as served, httpx.Client(base_url=served.url, timeout=WAIT) as client:
-        viewer = served.viewer
+    gates = Gates()
+    factory = gates.factory()
+    viewer = web.viewer(factory.create_tree_from_text(MAIN))
+    with serve(viewer, gates) as served, _client(served) as client:
         with client.stream("GET", "api/events") as response:
             stream = events(response)
             assert next(stream)[0] == "state"
-            extra = gate_factory(box).create_tree_from_text(wrap_main("<AlwaysSuccess/>"))
+            extra = factory.create_tree_from_text(wrap_main("<AlwaysSuccess/>"))
             served.portal.call(viewer.add_tree, extra, "extra")
             kinds = [kind for kind, _ in stream]
             assert kinds[-1] == "trees"

@@ -20,7 +20,7 @@ import pytest
 
 from aiobt import NodeStatus
 
-from .conftest import WAIT, Gates, gate_factory, serve, web
+from .conftest import WAIT, Gates, serve, web
 
 webdriver = pytest.importorskip("selenium.webdriver")
 from selenium.webdriver.chrome.options import Options  # noqa: E402
@@ -113,19 +113,13 @@ def _screenshot(driver: Any, name: str) -> Path:
 
 
 def test_node_colours_follow_the_run(browser: Any) -> None:
-    box: list[Gates] = []
-    trees = []
-
-    def make(gates: Gates) -> object:
-        box.append(gates)
-        trees.append(gate_factory(box).create_tree_from_text(MAIN))
-        return web.viewer(trees[0], title="Patrol robot")
-
-    with serve(make) as served:
+    gates = Gates()
+    tree = gates.factory().create_tree_from_text(MAIN)
+    with serve(web.viewer(tree, title="Patrol robot"), gates) as served:
         browser.get(served.url)
         WebDriverWait(browser, WAIT).until(lambda d: d.find_elements(By.CSS_SELECTOR, ".node"))
         assert _colour(browser, "drive") == IDLE
-        result = served.run(trees[0])
+        result = served.run(tree)
         _wait_colour(browser, "drive", RUNNING)
         assert _colour(browser, "patrol") == RUNNING
         WebDriverWait(browser, WAIT).until(
@@ -148,16 +142,12 @@ def test_node_colours_follow_the_run(browser: Any) -> None:
 
 
 def test_several_trees_subtrees_fold_and_writes(browser: Any) -> None:
-    box: list[Gates] = []
-
-    def make(gates: Gates) -> object:
-        box.append(gates)
-        factory = gate_factory(box)
-        first = factory.create_tree_from_text(MAIN)
-        second = factory.create_tree("Dock")
-        return web.viewer(first, second, writable=True)
-
-    with serve(make) as served:
+    gates = Gates()
+    factory = gates.factory()
+    app = web.viewer(
+        factory.create_tree_from_text(MAIN), factory.create_tree("Dock"), writable=True
+    )
+    with serve(app, gates) as served:
         browser.get(served.url)
         WebDriverWait(browser, WAIT).until(
             lambda d: len(d.find_elements(By.CSS_SELECTOR, "section.tree")) == 2
@@ -191,13 +181,8 @@ def test_a_big_tree_opens_with_its_subtrees_folded(browser: Any) -> None:
         f'<BehaviorTree ID="Big"><Sequence>{calls}</Sequence></BehaviorTree>'
         f'<BehaviorTree ID="Leg"><Sequence>{legs}</Sequence></BehaviorTree></root>'
     )
-    box: list[Gates] = []
-
-    def make(gates: Gates) -> object:
-        box.append(gates)
-        return web.viewer(gate_factory(box).create_tree_from_text(xml))
-
-    with serve(make) as served:
+    gates = Gates()
+    with serve(web.viewer(gates.factory().create_tree_from_text(xml)), gates) as served:
         browser.get(served.url)
         WebDriverWait(browser, WAIT).until(lambda d: d.find_elements(By.CSS_SELECTOR, ".node"))
         assert browser.find_element(By.CSS_SELECTOR, ".count").text == "2521 nodes"
