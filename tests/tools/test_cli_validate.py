@@ -4,10 +4,13 @@ exit statuses, bad input."""
 from __future__ import annotations
 
 import json
+import subprocess
 import sys
 from pathlib import Path
 
-from .conftest import NODES, run_aiobt
+import aiobt
+
+from .conftest import DATA, NODES, run_aiobt
 
 
 def test_validate_errors_every_error_with_line_column_and_caret() -> None:
@@ -130,6 +133,16 @@ def test_validate_without_files_is_a_usage_error() -> None:
     assert "the following arguments are required: FILE" in done.stderr
 
 
-def test_console_script_is_installed() -> None:
+def test_console_script_runs_the_same_command() -> None:
     script = Path(sys.executable).with_name("aiobt")
-    assert script.exists()
+    done = subprocess.run(
+        [str(script), "validate", "good.xml"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=DATA,
+        check=False,
+    )
+    assert (done.returncode, done.stderr) == (0, "1 file: no problems\n")
+    version = run_aiobt("--version")
+    assert version.stdout == f"aiobt {aiobt.__version__}\n"
