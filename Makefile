@@ -8,7 +8,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 LINTED := aiobt tests benchmarks examples conftest.py
 
-.PHONY: test demo lint typecheck pytest conformance bench ci clean
+.PHONY: test demo lint typecheck pytest conformance bench ci clean system-deps docs-images
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -16,7 +16,11 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[$(EXTRAS)]'
 	touch $(STAMP)
 
-test: $(STAMP) lint typecheck pytest
+test: $(STAMP) system-deps lint typecheck pytest
+
+# chromium + chromedriver for the viewer's browser tests, Graphviz for render (when root).
+system-deps:
+	bash .ci/install-browser
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check $(LINTED)
@@ -34,6 +38,11 @@ pytest: $(STAMP)
 conformance: $(STAMP)
 	$(PY) tests/conformance/run_aiobt.py --backend asyncio
 	$(PY) tests/conformance/run_aiobt.py --backend trio
+
+# The pictures of docs/tools.md: the rendered tree, and the viewer as the browser test sees it.
+docs-images: $(STAMP) system-deps
+	$(PY) -m aiobt render docs/trees/patrol.xml --format svg --engine builtin -o docs/images/patrol.svg
+	AIOBT_UPDATE_DOCS=1 $(PY) -m pytest -q tests/web/test_browser.py -k colours
 
 demo: $(STAMP)
 	$(PY) examples/demo.py

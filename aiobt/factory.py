@@ -388,14 +388,16 @@ class BehaviorTreeFactory:
                 self._parsed.popitem(last=False)
         return document
 
-    def _add_document(self, document: Document, *, stacklevel: int) -> None:
+    def _add_document(self, document: Document, *, stacklevel: int = 2, check: bool = True) -> None:
         """Register the trees of *document*; ``stacklevel`` is that of the user's call, as
-        seen from here, for the warnings."""
+        seen from here, for the warnings; ``check=False`` skips the load-time checks and
+        the warnings, for tools that run and report them themselves (aiobt.check)."""
         from .xml.builder import check_document
 
-        check_document(self, document)
-        for warning in document.warnings:
-            warnings.warn(warning, stacklevel=stacklevel)
+        if check:
+            check_document(self, document)
+            for warning in document.warnings:
+                warnings.warn(warning, stacklevel=stacklevel)
         for definition in document.trees:
             self._trees[definition.tree_id] = definition
         if self._main_tree is None:
