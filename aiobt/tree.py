@@ -19,7 +19,7 @@ import anyio.lowlevel
 
 from ._context import TreeContext, check_halt_timeout
 from ._tasks import ActionRun
-from .errors import HaltTimeoutError, TreeStateError
+from .errors import BlackboardError, HaltTimeoutError, TreeStateError
 from .observers.stream import ChangeStream
 from .status import NodeStatus
 from .tree_run import TreeRun
@@ -372,6 +372,36 @@ class Tree:
         if held is not None:
             context.held_cancel = None
             raise held
+
+    async def replace(self, new_tree: Tree) -> list[str]:
+        """Hot reload: halt this tree, carry its blackboard over to ``new_tree``; then run
+        ``new_tree`` instead (``aiobt run --reload`` does this when the file changes).
+
+        The halt is ``halt_tree()``'s: every RUNNING node is halted, its cleanup and
+        ``_onHalted`` done, and a ``run()`` in another task returns IDLE. The values of the
+        main tree's blackboard are set on ``new_tree``'s root blackboard, each through
+        ``set`` (so the new tree's types apply).
+
+        Limits: only the main tree's own entries are carried (a SubTree's local entries are
+        not, nor a parent blackboard the tree was created with, which both share anyway);
+        the new tree starts from IDLE, so running actions start again and node state
+        (Repeat's count, RunOnce, a Timeout's deadline) begins afresh.
+
+        Returns:
+            The keys whose value the new tree refused (a type it declares otherwise).
+        """
+        if new_tree is self:
+            raise ValueError("replace() needs another tree: this one is the one replaced")
+        if self.in_scope or self._driver is not None:
+            await self.halt_tree()
+        target = new_tree.root_blackboard()
+        refused: list[str] = []
+        for key, value in self.root_blackboard().snapshot().items():
+            try:
+                target.set(key, value)
+            except BlackboardError:  # noqa: PERF203 - each key on its own
+                refused.append(key)
+        return refused
 
     async def _halt_on_request(self) -> NodeStatus:
         """In the driving task: halt_tree() was called from another task."""

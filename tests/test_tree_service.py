@@ -358,3 +358,46 @@ async def test_a_wake_up_emitted_before_tick_once_is_kept_as_in_btcpp() -> None:
         await anyio.sleep(0.1)
         await our_tree.tick_once()
     assert mine == theirs == {"count": 3}
+
+
+class TestReplace:
+    async def test_replace_halts_the_running_tree_and_carries_the_blackboard(self) -> None:
+        events: list[str] = []
+        factory = make_factory(events)
+        old = factory.create_tree_from_text(
+            wrap_main(
+                '<Sequence><Script code="laps := 3; name := &apos;a&apos;"/>'
+                '<Forever name="f" _onHalted="halted := true"/></Sequence>'
+            )
+        )
+        new = factory.create_tree_from_text(wrap_main('<Script code="laps := laps + 1"/>'))
+        result: list[NodeStatus] = []
+        async with old, anyio.create_task_group() as group:
+
+            async def drive() -> None:
+                result.append(await old.run())
+
+            group.start_soon(drive)
+            await anyio.sleep(0.01)
+            with anyio.fail_after(5):
+                refused = await old.replace(new)
+        assert result == [IDLE]  # the old run returned, halted
+        assert events == ["f cleaned"]
+        assert refused == []
+        assert await new.run() is SUCCESS
+        bb = new.root_blackboard()
+        assert bb.get("laps") == 4 and bb.get("name") == "a" and bb.get("halted") == 1
+
+    async def test_values_the_new_tree_refuses_are_reported(self) -> None:
+        factory = aiobt.BehaviorTreeFactory()
+        old = factory.create_tree_from_text(wrap_main('<Script code="n := &apos;text&apos;"/>'))
+        assert await old.run() is SUCCESS
+        new = factory.create_tree_from_text(wrap_main("<AlwaysSuccess/>"))
+        new.root_blackboard().set("n", 1)  # an int entry: it refuses a string
+        assert await old.replace(new) == ["n"]
+        assert new.root_blackboard().get("n") == 1
+
+    async def test_replace_with_itself_is_refused(self) -> None:
+        tree = aiobt.BehaviorTreeFactory().create_tree_from_text(wrap_main("<AlwaysSuccess/>"))
+        with pytest.raises(ValueError, match="needs another tree"):
+            await tree.replace(tree)
