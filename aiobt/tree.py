@@ -107,7 +107,7 @@ class Tree:
         #: The thread whose event loop opened the scope: a tree runs on one loop.
         self._thread: int | None = None
         #: The task ticking the tree now (run(), tick_*()): one at a time.
-        self._driver: object | None = None
+        self._driver = False
         #: halt_tree() calls from other tasks, waiting for the driving task to halt.
         self._halt_requests: list[_HaltRequest] = []
         self._status = IDLE
@@ -253,18 +253,21 @@ class Tree:
     async def _tick_root(self, mode: _Mode, sleep: float | None) -> NodeStatus:
         if sleep is not None and math.isnan(sleep):
             raise ValueError("sleep must be a number of seconds or None (got nan)")
-        if self._driver is not None:
+        if self._driver:
             raise TreeStateError(
                 "this tree is already being ticked (run(), tick_*()) by another task, or by "
                 "an action of its own awaiting it, which would deadlock: a tree is driven by "
                 "one task at a time; to stop a running tree, halt_tree() or cancel its task"
             )
-        self._driver = anyio.get_current_task().id
+        # Invariant: True while one task runs this loop. The tick's own code cannot await
+        # halt_tree() in the driving task (it is synchronous), so no task identity is needed.
+        self._driver = True
         try:
             return await self._drive(mode, sleep)
         finally:
-            self._driver = None
-            self._answer_halt_requests(None)
+            self._driver = False
+            if self._halt_requests:
+                self._answer_halt_requests(None)
 
     async def _drive(self, mode: _Mode, sleep: float | None) -> NodeStatus:
         context = self._context
@@ -272,9 +275,10 @@ class Tree:
         in_runner = context.uses_runner
         status = IDLE
         try:
-            if context.unsettled:
+            if context._unsettled:
                 await context.settle()
-            context.raise_background_error()
+            if context.background_error is not None:
+                context.raise_background_error()
             while True:
                 status = await self._tick_in_runner() if in_runner else self._tick_now()
                 if self._halt_requests:
@@ -353,12 +357,7 @@ class Tree:
         """
         self._require_scope("halt_tree")
         context = self._context
-        if self._driver is not None:
-            if self._driver == anyio.get_current_task().id:
-                raise TreeStateError(
-                    "halt_tree() called from inside the tree's own tick (an action awaiting "
-                    "it would deadlock): return from the action instead"
-                )
+        if self._driver:
             request = _HaltRequest()
             self._halt_requests.append(request)
             context.emit_wake_up()
@@ -392,7 +391,7 @@ class Tree:
         """
         if new_tree is self:
             raise ValueError("replace() needs another tree: this one is the one replaced")
-        if self.in_scope or self._driver is not None:
+        if self.in_scope or self._driver:
             await self.halt_tree()
         target = new_tree.root_blackboard()
         refused: list[str] = []
