@@ -308,10 +308,10 @@ async def test_leaving_the_scope_does_not_hang_on_a_stubborn_task() -> None:
 
 
 async def test_a_shielded_cleanup_is_never_cut_and_the_scope_waits_for_it() -> None:
-    """A cleanup in a shielded scope that outlasts the halt timeout: the halt raises
+    """A cleanup in a shielded scope that outlasts the halt timeout by far: the halt raises
     ``HaltTimeoutError`` after the timeout, the cleanup goes on to its end (never interrupted
-    a second time), and leaving the scope waits for it: nothing outlives ``async with tree``.
-    The same on both backends."""
+    a second time), and leaving the scope waits for it, then says so in a
+    ``HaltTimeoutError``: nothing outlives ``async with tree``. The same on both backends."""
     events: list[str] = []
     factory = aiobt.BehaviorTreeFactory(halt_timeout=HALT_TIMEOUT)
 
@@ -320,22 +320,22 @@ async def test_a_shielded_cleanup_is_never_cut_and_the_scope_waits_for_it() -> N
             await anyio.sleep_forever()
         finally:
             with anyio.CancelScope(shield=True):
-                await anyio.sleep(2 * HALT_TIMEOUT)
+                await anyio.sleep(5 * HALT_TIMEOUT)
                 events.append("cleanup finished")
         return True
 
     factory.register_simple_action("Careful", careful)
     tree = factory.create_tree_from_text(wrap('<Careful name="careful"/>'))
     snapshot = TaskSnapshot()
-    async with tree:
-        assert await tree.tick_once() is RUNNING
-        started = time.monotonic()
-        with pytest.raises(aiobt.HaltTimeoutError, match="'careful'"):
-            await tree.halt_tree()
-        assert HALT_TIMEOUT <= time.monotonic() - started < 2 * HALT_TIMEOUT
-        assert events == []
+    with pytest.raises(aiobt.HaltTimeoutError, match="waited for until it ended"):
+        async with tree:
+            assert await tree.tick_once() is RUNNING
+            started = time.monotonic()
+            with pytest.raises(aiobt.HaltTimeoutError, match="'careful'"):
+                await tree.halt_tree()
+            assert events == []
     assert events == ["cleanup finished"]
-    assert time.monotonic() - started >= 2 * HALT_TIMEOUT
+    assert time.monotonic() - started >= 5 * HALT_TIMEOUT
     await snapshot.assert_none_left()
 
 

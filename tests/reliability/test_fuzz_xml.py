@@ -117,5 +117,7 @@ async def test_tick_once_returns_when_every_tick_asks_for_another(body: str) -> 
         f'<root BTCPP_format="4"><BehaviorTree ID="T">{body}</BehaviorTree></root>'
     )
     async with tree:
-        with anyio.fail_after(0.25):
+        # A bound against hanging, not a speed check: 10,000 re-ticks take milliseconds on
+        # an idle machine, and CI machines are shared.
+        with anyio.fail_after(10):
             assert await tree.tick_once() is NodeStatus.RUNNING
