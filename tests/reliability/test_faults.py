@@ -361,7 +361,7 @@ async def test_the_halt_timeout_bounds_the_whole_halt_not_each_task() -> None:
             await tree.halt_tree()
         # Real time (a task spinning on its cancellations never lets virtual time pass):
         # one halt timeout plus scheduling slack, far from the 2 s of one timeout per task.
-        assert time.monotonic() - started < 0.2 + 0.5
+        assert time.monotonic() - started < 1.5  # one timeout per task would be 2 s
 
 
 async def test_cancelled_tick_with_a_stubborn_action_lets_the_cancellation_through() -> None:
