@@ -18,6 +18,7 @@ __all__ = (
     "print_diagnostics",
     "run_check",
     "summary",
+    "write_output",
 )
 
 import argparse
@@ -196,3 +197,18 @@ def run_check(
         print(summary(found, len(args.files)), file=sys.stderr)
     failed = found if fail_on_warnings else [d for d in found if d.severity == "error"]
     return EXIT_FAILURE if failed else EXIT_OK
+
+
+def write_output(text: str, output: str | None) -> None:
+    """Write ``text`` to the file ``output``, or to stdout when it is ``None``.
+
+    Raises:
+        CommandError: the file cannot be written.
+    """
+    if output is None:
+        sys.stdout.write(text)
+        return
+    try:
+        Path(output).write_text(text, encoding="utf-8")
+    except OSError as error:
+        raise CommandError(f"cannot write {output}: {error.strerror}") from None

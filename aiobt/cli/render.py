@@ -5,15 +5,13 @@ from __future__ import annotations
 __all__ = ("DESCRIPTION", "HELP", "add_arguments", "run")
 
 import argparse
-import sys
-from pathlib import Path
 from typing import Final
 
 from ..check.models import register_models
 from ..errors import XMLError
 from ..render import FORMATS, GraphvizError, build_graph, default_tree_id, render
 from ..xml.reader import read_file
-from ._common import EXIT_OK, CommandError, add_nodes_argument, new_factory
+from ._common import EXIT_OK, CommandError, add_nodes_argument, new_factory, write_output
 
 HELP: Final = "draw a tree as Mermaid, Graphviz DOT or SVG"
 DESCRIPTION: Final = (
@@ -59,11 +57,5 @@ def run(args: argparse.Namespace) -> int:
         text = render(root, args.format, title=tree_id, engine=args.engine)
     except GraphvizError as error:
         raise CommandError(f"{error} (use --engine builtin)") from None
-    if args.output is None:
-        sys.stdout.write(text)
-    else:
-        try:
-            Path(args.output).write_text(text, encoding="utf-8")
-        except OSError as error:
-            raise CommandError(f"cannot write {args.output}: {error.strerror}") from None
+    write_output(text, args.output)
     return EXIT_OK
