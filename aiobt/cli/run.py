@@ -9,11 +9,14 @@ import ipaddress
 import math
 import sys
 import time
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, Final
 
 import anyio
 
-from ..errors import BehaviorTreeError, LogicError
+from ..errors import BehaviorTreeError, LoggerError, LogicError
+from ..loggers import FileLogger2, Groot2Publisher, SqliteLogger
+from ..loggers.groot2 import DEFAULT_PORT as GROOT_PORT
 from ..status import NodeStatus
 from ._common import (
     EXIT_ERROR,
@@ -27,6 +30,7 @@ from ._common import (
 from ._progress import Progress
 
 if TYPE_CHECKING:
+    from ..observers.batch import BatchLogger
     from ..tree import Tree
 
 HELP: Final = "run a tree with your nodes"
@@ -34,10 +38,14 @@ DESCRIPTION: Final = (
     "Run a tree with the nodes --nodes registers, with a progress line on stderr, and print "
     "the result. Exit status: 0 SUCCESS, 1 FAILURE, 3 SKIPPED, 4 an exception escaped a "
     "node, 2 the tree does not load. --web serves the live viewer while it runs (on "
-    "127.0.0.1 unless --host says otherwise)."
+    "127.0.0.1 unless --host says otherwise). --log writes the run to a .btlog (FileLogger2) "
+    "or a SQLite log (.db3, .btdb) for aiobt replay and aiobt stats; --groot serves it to "
+    "Groot2 (on 127.0.0.1 unless --groot-host says otherwise)."
 )
 _EXIT: Final = {NodeStatus.SUCCESS: EXIT_OK, NodeStatus.FAILURE: EXIT_FAILURE}
 DEFAULT_PORT: Final = 8765
+#: The --log suffixes that get a SqliteLogger (any other one, a FileLogger2).
+SQLITE_SUFFIXES: Final = (".db3", ".btdb")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -55,6 +63,31 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="polling period for nodes that are polled (tick_while_running); default 0.01",
     )
     parser.add_argument("--quiet", action="store_true", help="no progress line")
+    logs = parser.add_argument_group("logs and Groot2")
+    logs.add_argument(
+        "--log",
+        action="append",
+        default=[],
+        metavar="PATH",
+        help="write the run to PATH: a .btlog (FileLogger2) or, for .db3 and .btdb, a SQLite "
+        "log (SqliteLogger); may be repeated",
+    )
+    logs.add_argument(
+        "--groot",
+        nargs="?",
+        type=int,
+        const=GROOT_PORT,
+        default=None,
+        metavar="PORT",
+        help=f"serve the run to Groot2 (needs the groot extra): REP on PORT (default "
+        f"{GROOT_PORT}), PUB on PORT + 1",
+    )
+    logs.add_argument(
+        "--groot-host",
+        default="127.0.0.1",
+        metavar="HOST",
+        help="address Groot2's sockets bind (default 127.0.0.1; * or anything else exposes them)",
+    )
     web = parser.add_argument_group("live viewer (needs the web extra: pip install 'aiobt[web]')")
     web.add_argument("--web", action="store_true", help="serve the live viewer while it runs")
     web.add_argument(
@@ -88,6 +121,47 @@ def _create(args: argparse.Namespace) -> Tree:
         raise CommandError(f"{error} (aiobt validate {args.file} lists every error)") from None
 
 
+def _warn_if_exposed(option: str, host: str, what: str) -> None:
+    try:
+        loopback = ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        loopback = host == "localhost"
+    if not loopback:
+        print(
+            f"aiobt run: warning: {option} {host} serves {what} beyond this machine",
+            file=sys.stderr,
+        )
+
+
+def _attach_loggers(tree: Tree, args: argparse.Namespace) -> list[BatchLogger]:
+    """The loggers ``--log`` and ``--groot`` ask for, attached to ``tree``.
+
+    Raises:
+        CommandError: a log that cannot be created, Groot2's ports that cannot be bound.
+    """
+    loggers: list[BatchLogger] = []
+    try:
+        for path in args.log:
+            if Path(path).suffix in SQLITE_SUFFIXES:
+                loggers.append(SqliteLogger(tree, path))
+            else:
+                loggers.append(FileLogger2(tree, path))
+        if args.groot is not None:
+            _warn_if_exposed("--groot-host", args.groot_host, "the tree to Groot2")
+            publisher = Groot2Publisher(tree, args.groot, host=args.groot_host)
+            loggers.append(publisher)
+            print(
+                f"groot2: tcp://{args.groot_host}:{args.groot} (PUB :{args.groot + 1})",
+                file=sys.stderr,
+                flush=True,
+            )
+    except LoggerError as error:
+        for logger in loggers:
+            logger.close()
+        raise CommandError(str(error)) from None
+    return loggers
+
+
 def _check_web(args: argparse.Namespace) -> None:
     if args.backend != "asyncio":
         raise CommandError("--web serves with uvicorn, which needs --backend asyncio")
@@ -97,15 +171,7 @@ def _check_web(args: argparse.Namespace) -> None:
         from .. import web  # noqa: F401
     except ImportError as error:
         raise CommandError(f"{error}") from None
-    try:
-        loopback = ipaddress.ip_address(args.host).is_loopback
-    except ValueError:
-        loopback = args.host == "localhost"
-    if not loopback:
-        print(
-            f"aiobt run: warning: --host {args.host} serves the viewer beyond this machine",
-            file=sys.stderr,
-        )
+    _warn_if_exposed("--host", args.host, "the viewer")
 
 
 async def _serve(
@@ -197,7 +263,12 @@ def run(args: argparse.Namespace) -> int:
     if args.web:
         _check_web(args)
     tree = _create(args)
-    status, _ = anyio.run(_main, args, tree, backend=args.backend)
+    loggers = _attach_loggers(tree, args)
+    try:
+        status, _ = anyio.run(_main, args, tree, backend=args.backend)
+    finally:
+        for logger in loggers:
+            logger.close()
     if isinstance(status, CommandError):
         raise status
     if isinstance(status, BehaviorTreeError):

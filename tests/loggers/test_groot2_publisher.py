@@ -11,7 +11,6 @@ from __future__ import annotations
 import functools
 import json
 import select
-import socket
 import struct
 import subprocess
 import sys
@@ -27,6 +26,7 @@ import pytest
 import aiobt
 from aiobt import NodeStatus
 from aiobt.loggers.groot2 import Groot2Publisher
+from tests.ports import free_port_pair
 
 zmq = pytest.importorskip("zmq")
 msgpack = pytest.importorskip("msgpack")
@@ -53,23 +53,6 @@ XML = """
 """
 #: The uid of ``work`` (depth-first, SubTrees expanded where they stand).
 WORK_UID = 11
-
-
-def _free_port_pair() -> int:
-    """A port p with p and p + 1 free on 127.0.0.1 (the REP and PUB ports)."""
-    for _ in range(50):
-        with socket.socket() as first:
-            first.bind(("127.0.0.1", 0))
-            port = first.getsockname()[1]
-            if port >= 65535:
-                continue
-            with socket.socket() as second:
-                try:
-                    second.bind(("127.0.0.1", port + 1))
-                except OSError:
-                    continue
-            return int(port)
-    raise RuntimeError("no two consecutive free ports on 127.0.0.1")
 
 
 class Client:
@@ -153,7 +136,7 @@ def bt() -> Any:
 
 @pytest.fixture
 def btcpp(bt: Any) -> Iterator[BtcppSide]:
-    side = BtcppSide(bt, _free_port_pair())
+    side = BtcppSide(bt, free_port_pair())
     yield side
     side.close()
 
@@ -162,7 +145,7 @@ def publish(tree: aiobt.Tree, **options: Any) -> tuple[Groot2Publisher, int]:
     """A publisher on a free port pair (another process may take a port between the probe
     and the bind: a few tries, bounded)."""
     for _ in range(20):
-        port = _free_port_pair()
+        port = free_port_pair()
         try:
             return Groot2Publisher(tree, port, **options), port
         except aiobt.errors.LoggerError:
@@ -323,7 +306,7 @@ class BtcppProcess:
     def __init__(self) -> None:
         root = Path(__file__).resolve().parents[2]
         for _ in range(10):  # a port taken meanwhile makes BT.CPP throw: try another
-            port = _free_port_pair()
+            port = free_port_pair()
             self.process = subprocess.Popen(
                 [sys.executable, "-m", "tests.loggers._btcpp_groot_server", str(port)],
                 cwd=root,
