@@ -13,14 +13,15 @@ __all__ = ("COMMANDS", "build_parser", "main")
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from typing import Final
 
-from ._common import EXIT_INTERRUPTED, EXIT_USAGE, CommandError
+from ._common import EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, CommandError
 
 #: The subcommands, in the order ``aiobt --help`` lists them; each is ``aiobt.cli.<name>``.
-COMMANDS: Final = ("validate", "lint", "model", "render", "run")
+COMMANDS: Final = ("validate", "lint", "model", "render", "run", "replay")
 
 _EPILOG: Final = (
     "exit status: 0 success; 1 problems found, or the tree ended in FAILURE; 2 bad command "
@@ -61,4 +62,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"aiobt {args.command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        # The reader went away (`aiobt replay run.btlog | head`): not an error of ours.
+        # Python flushes stdout again at exit; point it at /dev/null so that flush is quiet.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_OK
     return status
