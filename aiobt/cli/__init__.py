@@ -21,7 +21,7 @@ from typing import Final
 from ._common import EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, CommandError
 
 #: The subcommands, in the order ``aiobt --help`` lists them; each is ``aiobt.cli.<name>``.
-COMMANDS: Final = ("validate", "lint", "model", "render", "run", "replay")
+COMMANDS: Final = ("validate", "lint", "model", "render", "run", "replay", "stats")
 
 _EPILOG: Final = (
     "exit status: 0 success; 1 problems found, or the tree ended in FAILURE; 2 bad command "
