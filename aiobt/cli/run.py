@@ -63,6 +63,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="polling period for nodes that are polled (tick_while_running); default 0.01",
     )
     parser.add_argument("--quiet", action="store_true", help="no progress line")
+    parser.add_argument(
+        "--reload",
+        action="store_true",
+        help="when FILE changes, halt the tree and run the new one with the blackboard carried "
+        "over (Tree.replace); a file that does not load is reported and the old tree runs on",
+    )
     logs = parser.add_argument_group("logs and Groot2")
     logs.add_argument(
         "--log",
@@ -108,6 +114,53 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="SECONDS",
         help="keep serving this long after the tree ended (default: until interrupted)",
     )
+
+
+#: How often --reload looks at the file (seconds).
+RELOAD_POLL = 0.2
+
+
+async def _run_reloading(args: argparse.Namespace, tree: Tree) -> NodeStatus:
+    """Run ``tree``; each time FILE changes, replace it by the new one (see --reload)."""
+    path = Path(args.file)
+
+    def stamp() -> int | None:
+        try:
+            return path.stat().st_mtime_ns
+        except OSError:
+            return None
+
+    seen = stamp()
+    while True:
+        replacement: list[Tree] = []
+
+        async def watch(current: Tree, replacement: list[Tree] = replacement) -> None:
+            nonlocal seen
+            while True:
+                await anyio.sleep(RELOAD_POLL)
+                now = stamp()
+                if now is None or now == seen:
+                    continue
+                seen = now
+                try:
+                    new = _create(args)
+                except CommandError as error:
+                    print(f"aiobt run: reload refused, the tree runs on: {error}", file=sys.stderr)
+                    continue
+                replacement.append(new)
+                refused = await current.replace(new)  # the run below returns IDLE
+                kept = f" (not carried over: {', '.join(refused)})" if refused else ""
+                print(f"aiobt run: reloaded {args.file}{kept}", file=sys.stderr, flush=True)
+                return
+
+        async with anyio.create_task_group() as group:
+            group.start_soon(watch, tree)
+            status = await tree.tick_while_running(args.sleep)
+            if not replacement:
+                group.cancel_scope.cancel()
+        if not replacement:
+            return status
+        tree = replacement[0]
 
 
 def _create(args: argparse.Namespace) -> Tree:
@@ -225,7 +278,8 @@ async def _serve(
 async def _main(
     args: argparse.Namespace, tree: Tree
 ) -> tuple[NodeStatus | BehaviorTreeError | CommandError, float]:
-    progress = None if args.quiet else Progress(tree, sys.stderr)
+    # The progress line follows one tree: not with --reload, which replaces it.
+    progress = None if args.quiet or args.reload else Progress(tree, sys.stderr)
     server_stopped = anyio.Event()
     async with anyio.create_task_group() as group:
         if args.web:
@@ -237,7 +291,11 @@ async def _main(
             group.start_soon(progress.draw)
         started = time.monotonic()
         try:
-            status: NodeStatus | BehaviorTreeError = await tree.tick_while_running(args.sleep)
+            status: NodeStatus | BehaviorTreeError = (
+                await _run_reloading(args, tree)
+                if args.reload
+                else await tree.tick_while_running(args.sleep)
+            )
         except BehaviorTreeError as error:  # returned, not raised: no ExceptionGroup
             status = error
         finally:
@@ -260,6 +318,10 @@ async def _main(
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.reload and (args.web or args.log or args.groot is not None):
+        raise CommandError(
+            "--reload cannot be combined with --web, --log or --groot: they observe one tree"
+        )
     if args.web:
         _check_web(args)
     tree = _create(args)

@@ -182,3 +182,72 @@ def test_run_web_port_in_use_exits_2() -> None:
     assert done.stderr.endswith(
         f"aiobt run: error: the viewer could not listen on 127.0.0.1:{port}\n"
     )
+
+
+RELOADED = """<root BTCPP_format="4">
+  <BehaviorTree ID="Gated">
+    <ScriptCondition code="answer == 42"/>
+  </BehaviorTree>
+</root>
+"""
+
+
+def test_run_reload_replaces_the_tree_and_carries_the_blackboard(tmp_path: Path) -> None:
+    """The running tree waits on a gate; rewriting the file halts it and runs the new one,
+    which sees the blackboard the old one wrote (``answer``)."""
+    gate = tmp_path / "gate"
+    tree = tmp_path / "gated.xml"
+    tree.write_text(GATED.replace("{path}", str(gate)))
+    process = subprocess.Popen(
+        [sys.executable, "-m", "aiobt", "run", str(tree), "--nodes", NODES, "--reload"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=DATA,
+    )
+    try:
+        time.sleep(1.0)  # the old tree is running, waiting on its gate
+        tree.write_text(RELOADED)
+        out, err = process.communicate(timeout=TIMEOUT)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+    assert process.returncode == 0, err
+    assert f"aiobt run: reloaded {tree}" in err
+    assert out.startswith("SUCCESS (Gated, ")
+
+
+def test_run_reload_keeps_the_old_tree_when_the_new_file_does_not_load(tmp_path: Path) -> None:
+    gate = tmp_path / "gate"
+    tree = tmp_path / "gated.xml"
+    tree.write_text(GATED.replace("{path}", str(gate)))
+    process = subprocess.Popen(
+        [sys.executable, "-m", "aiobt", "run", str(tree), "--nodes", NODES, "--reload"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=DATA,
+    )
+    try:
+        time.sleep(1.0)
+        tree.write_text("<root BTCPP_format='4'><BehaviorTree ID='Gated'><Nope/>")
+        time.sleep(1.0)
+        gate.touch()  # the old tree goes on and ends
+        out, err = process.communicate(timeout=TIMEOUT)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+    assert process.returncode == 0, err
+    assert "aiobt run: reload refused, the tree runs on:" in err
+    assert out.startswith("SUCCESS (Gated, ")
+
+
+def test_run_reload_with_a_logger_is_refused() -> None:
+    done = run_aiobt("run", "run.xml", "--nodes", NODES, "--reload", "--log", "x.btlog")
+    assert done.returncode == 2
+    assert done.stderr == (
+        "aiobt run: error: --reload cannot be combined with --web, --log or --groot: they "
+        "observe one tree\n"
+    )
