@@ -3,10 +3,12 @@ and trees whose actions wait for the test: ``Gate`` nodes end when the test open
 
 from __future__ import annotations
 
+import struct
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import anyio
@@ -97,3 +99,38 @@ def serve(app: Any, gates: Gates, close: Callable[[], None] | None = None) -> It
             (close or app.close)()
             server.should_exit = True
             task.result(timeout=WAIT)
+
+
+#: A tree for replays: ``seq`` (index 0) ticks ``a`` (1) then ``b`` (2).
+REPLAYED = """<root BTCPP_format="4" main_tree_to_execute="Replayed">
+  <BehaviorTree ID="Replayed">
+    <Sequence name="seq"><AlwaysSuccess name="a"/><AlwaysFailure name="b"/></Sequence>
+  </BehaviorTree>
+</root>"""
+#: The run a crafted log records (µs since its start, node index, status): known statuses
+#: at every time, unlike a real run's timestamps.
+TIMELINE = (
+    (100_000, 0, NodeStatus.RUNNING),
+    (100_000, 1, NodeStatus.RUNNING),
+    (400_000, 1, NodeStatus.SUCCESS),
+    (400_000, 2, NodeStatus.RUNNING),
+    (700_000, 2, NodeStatus.FAILURE),
+    (700_000, 0, NodeStatus.FAILURE),
+    (800_000, 1, NodeStatus.IDLE),
+    (800_000, 2, NodeStatus.IDLE),
+    (800_000, 0, NodeStatus.IDLE),
+)
+
+
+def write_log(path: Path, xml: str = REPLAYED, timeline: Sequence[Any] = TIMELINE) -> Path:
+    """A ``.btlog`` of ``xml``'s tree with the given transitions (FileLogger2's layout)."""
+    from aiobt.loggers.btlog import MAGIC, RECORD, VERSION
+    from aiobt.xml.writer import write_tree_to_xml
+
+    tree = BehaviorTreeFactory().create_tree_from_text(xml)
+    uids = [node.uid for node in tree.iter_nodes()]
+    text = write_tree_to_xml(tree, True, True).encode()
+    records = b"".join(RECORD.pack(t | uids[i] << 48, int(s)) for t, i, s in timeline)
+    header = MAGIC + bytes([VERSION]) + struct.pack("<i", len(text)) + text
+    path.write_bytes(header + struct.pack("<q", 1_700_000_000_000_000) + records)
+    return path

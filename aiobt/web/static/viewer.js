@@ -1,5 +1,6 @@
 // aiobt viewer: draws the trees served by aiobt.web.viewer() and follows their statuses
-// through Server-Sent Events. Plain JavaScript, no build step, no dependency.
+// through Server-Sent Events; replays a .btlog with a time slider; sets breakpoints when the
+// viewer allows it. Plain JavaScript, no build step, no dependency.
 "use strict";
 (function () {
   const base = new URL(".", window.location.href);
@@ -11,6 +12,9 @@
   let views = [];
   let source = null;
   let writable = false;
+  let breakpoints = false;
+  // Replay playback: the page's clock advances the slider this often (milliseconds).
+  const PLAY_STEP_MS = 50;
 
   function el(tag, cls, text) {
     const e = document.createElement(tag);
@@ -52,6 +56,11 @@
       const collapse = el("button", "collapse-subtrees", "Collapse SubTrees");
       collapse.onclick = () => { this.nodes.forEach((n, i) => n.subtree && this.open.delete(i)); this.redraw(); };
       bar.append(expand, collapse);
+      this.replay = data.replay || null;
+      this.bps = new Set(); // nodes with a breakpoint
+      this.pausedAt = null; // the node a tick waits before, or null
+      if (this.replay) bar.append(this.replayBar());
+      else if (breakpoints) bar.append(this.debugBar());
       const panes = el("div", "panes");
       this.outline = el("div", "outline");
       this.board = el("aside", "blackboard");
@@ -82,6 +91,14 @@
       const toggle = el("span", "toggle" + (n.children.length ? "" : " leaf"),
         this.open.has(i) ? "\u25be" : "\u25b8");
       toggle.onclick = () => this.toggle(i, li, toggle);
+      if (breakpoints && !this.replay) {
+        const bp = el("span", "bp", "\u25cf");
+        bp.title = "breakpoint: pause before ticking this node";
+        bp.onclick = () => this.toggleBreakpoint(i);
+        row.append(bp);
+        row.classList.toggle("has-bp", this.bps.has(i));
+        row.classList.toggle("paused", this.pausedAt === i);
+      }
       row.append(toggle, el("span", "kind", n.subtree ? "SubTree" : n.kind));
       row.append(el("span", "id", n.subtree ? n.subtree : n.id));
       if (n.name !== n.id && n.name !== n.subtree) row.append(el("span", "name", n.name));
@@ -138,6 +155,88 @@
         this.status[i] = [status, last];
         this.paint(i);
       }
+    }
+
+    replayBar() {
+      const bar = el("span", "replay");
+      const play = this.playButton = el("button", "play", "Play");
+      const slider = this.slider = el("input", "timeline");
+      slider.type = "range"; slider.min = "0"; slider.max = String(this.replay.duration_us);
+      slider.step = "1"; slider.value = "0";
+      slider.title = `${this.replay.transitions} transitions in ${this.replay.file}`;
+      this.timeLabel = el("span", "time");
+      slider.oninput = () => this.seek(Number(slider.value));
+      play.onclick = () => (this.timer ? this.pause() : this.play());
+      bar.append(play, slider, this.timeLabel);
+      this.inFlight = false; this.wanted = null;
+      this.seek(0);
+      return bar;
+    }
+
+    seek(time) { // show the statuses at `time` (µs): one request at a time, the latest wins
+      this.timeLabel.textContent = `${(time / 1e6).toFixed(3)} s / ${(this.replay.duration_us / 1e6).toFixed(3)} s`;
+      this.wanted = time;
+      if (this.inFlight) return;
+      this.inFlight = true;
+      const next = async () => {
+        while (this.wanted !== null) {
+          const t = this.wanted; this.wanted = null;
+          try {
+            const data = await (await fetch(api(`api/trees/${this.index}/replay?t=${t}`))).json();
+            this.apply(data.nodes);
+            this.section.dataset.time = String(data.time_us);
+          } catch (_) { setConnection(false); }
+        }
+        this.inFlight = false;
+      };
+      next();
+    }
+
+    play() {
+      if (Number(this.slider.value) >= this.replay.duration_us) this.slider.value = "0";
+      let last = performance.now();
+      this.playButton.textContent = "Pause";
+      this.timer = setInterval(() => {
+        const now = performance.now();
+        const time = Math.min(Number(this.slider.value) + (now - last) * 1000, this.replay.duration_us);
+        last = now;
+        this.slider.value = String(time);
+        this.seek(Math.round(time));
+        if (time >= this.replay.duration_us) this.pause();
+      }, PLAY_STEP_MS);
+    }
+
+    pause() {
+      clearInterval(this.timer); this.timer = null;
+      this.playButton.textContent = "Play";
+    }
+
+    debugBar() {
+      const bar = el("span", "debug");
+      this.continueButton = el("button", "continue", "Continue");
+      this.continueButton.disabled = true;
+      this.continueButton.onclick = () => fetch(api(`api/trees/${this.index}/continue`), { method: "POST" });
+      this.pausedLabel = el("span", "paused-at", "");
+      bar.append(this.continueButton, this.pausedLabel);
+      return bar;
+    }
+
+    async toggleBreakpoint(i) {
+      const method = this.bps.has(i) ? "DELETE" : "PUT";
+      const response = await fetch(api(`api/trees/${this.index}/breakpoints/${i}`), { method });
+      if (response.ok) this.showBreakpoints(await response.json());
+    }
+
+    showBreakpoints(data) {
+      this.bps = new Set(data.breakpoints);
+      this.pausedAt = data.paused;
+      for (const [i, row] of this.rows) {
+        row.classList.toggle("has-bp", this.bps.has(i));
+        row.classList.toggle("paused", this.pausedAt === i);
+      }
+      if (!this.continueButton) return;
+      this.continueButton.disabled = this.pausedAt === null;
+      this.pausedLabel.textContent = this.pausedAt === null ? "" : `paused before ${this.nodes[this.pausedAt].path}`;
     }
 
     showBlackboard(scopes) {
@@ -199,6 +298,11 @@
       const view = views[data.tree];
       if (view) view.showBlackboard(data.scopes);
     });
+    source.addEventListener("breakpoints", (e) => {
+      const data = JSON.parse(e.data);
+      const view = views[data.tree];
+      if (view) view.showBreakpoints(data);
+    });
     source.addEventListener("trees", () => { source.close(); load(); });
   }
 
@@ -213,6 +317,7 @@
       return;
     }
     writable = data.writable;
+    breakpoints = data.breakpoints;
     main.textContent = "";
     views = data.trees.map((tree, i) => new TreeView(i, tree));
     if (!views.length) main.append(el("p", "empty", "No tree to show yet."));
