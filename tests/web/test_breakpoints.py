@@ -38,70 +38,73 @@ def _pauses(response: httpx.Response) -> Iterator[object]:
 def test_refused_without_the_permission() -> None:
     gates = Gates()
     tree = gates.factory().create_tree_from_text(MAIN)
-    with serve(web.viewer(tree, writable=True), gates) as served:
-        with httpx.Client(base_url=served.url, timeout=WAIT) as client:
-            assert client.get("api/trees").json()["breakpoints"] is False
-            for method, path in [
-                ("GET", "api/trees/0/breakpoints"),
-                ("PUT", f"api/trees/0/breakpoints/{ARRIVE}"),
-                ("DELETE", f"api/trees/0/breakpoints/{ARRIVE}"),
-                ("POST", "api/trees/0/continue"),
-            ]:
-                answer = client.request(method, path)
-                assert (answer.status_code, answer.json()) == (403, REFUSED), (method, path)
+    with (
+        serve(web.viewer(tree, writable=True), gates) as served,
+        httpx.Client(base_url=served.url, timeout=WAIT) as client,
+    ):
+        assert client.get("api/trees").json()["breakpoints"] is False
+        for method, path in [
+            ("GET", "api/trees/0/breakpoints"),
+            ("PUT", f"api/trees/0/breakpoints/{ARRIVE}"),
+            ("DELETE", f"api/trees/0/breakpoints/{ARRIVE}"),
+            ("POST", "api/trees/0/continue"),
+        ]:
+            answer = client.request(method, path)
+            assert (answer.status_code, answer.json()) == (403, REFUSED), (method, path)
     assert tree.root_node.children[2]._conditions is None  # type: ignore[attr-defined]
 
 
 def test_pause_before_the_node_then_continue() -> None:
     gates = Gates()
     tree = gates.factory().create_tree_from_text(MAIN)
-    with serve(web.viewer(tree, breakpoints=True), gates) as served:
-        with httpx.Client(base_url=served.url, timeout=WAIT) as client:
-            assert client.get("api/trees").json()["breakpoints"] is True
-            put = client.put(f"api/trees/0/breakpoints/{ARRIVE}")
-            assert put.json() == {"breakpoints": [ARRIVE], "paused": None}
-            missing = client.put("api/trees/0/breakpoints/9")
-            assert (missing.status_code, missing.json()) == (
-                404,
-                {"error": "tree 0 has no node 9"},
-            )
-            nothing = client.post("api/trees/0/continue")
-            assert (nothing.status_code, nothing.json()) == (
-                409,
-                {"error": "the tree is not paused at a breakpoint"},
-            )
-            result = served.run(tree)
-            with client.stream("GET", "api/events") as response:
-                pauses = _pauses(response)
-                assert next(pauses) is None
-                served.gates.open("drive")
-                assert next(pauses) == ARRIVE
-                # Paused before the tick: "arrive" is not ticked yet, the root still RUNNING,
-                # and the server (same event loop) answers.
-                state = client.get("api/trees/0/breakpoints").json()
-                assert state == {"breakpoints": [ARRIVE], "paused": ARRIVE}
-                assert tree.root_node.children[2].status is NodeStatus.IDLE
-                assert tree.root_node.status is NodeStatus.RUNNING
-                assert client.post("api/trees/0/continue").json() == {"ok": True}
-                assert next(pauses) is None
-            assert result() is NodeStatus.SUCCESS
-            cleared = client.delete(f"api/trees/0/breakpoints/{ARRIVE}")
-            assert cleared.json() == {"breakpoints": [], "paused": None}
-            # No breakpoint left: a second run does not pause.
-            assert served.run(tree)() is NodeStatus.SUCCESS
+    with (
+        serve(web.viewer(tree, breakpoints=True), gates) as served,
+        httpx.Client(base_url=served.url, timeout=WAIT) as client,
+    ):
+        assert client.get("api/trees").json()["breakpoints"] is True
+        put = client.put(f"api/trees/0/breakpoints/{ARRIVE}")
+        assert put.json() == {"breakpoints": [ARRIVE], "paused": None}
+        missing = client.put("api/trees/0/breakpoints/9")
+        assert (missing.status_code, missing.json()) == (
+            404,
+            {"error": "tree 0 has no node 9"},
+        )
+        nothing = client.post("api/trees/0/continue")
+        assert (nothing.status_code, nothing.json()) == (
+            409,
+            {"error": "the tree is not paused at a breakpoint"},
+        )
+        result = served.run(tree)
+        with client.stream("GET", "api/events") as response:
+            pauses = _pauses(response)
+            assert next(pauses) is None
+            served.gates.open("drive")
+            assert next(pauses) == ARRIVE
+            # Paused before the tick: "arrive" is not ticked yet, the root still RUNNING,
+            # and the server (same event loop) answers.
+            state = client.get("api/trees/0/breakpoints").json()
+            assert state == {"breakpoints": [ARRIVE], "paused": ARRIVE}
+            assert tree.root_node.children[2].status is NodeStatus.IDLE
+            assert tree.root_node.status is NodeStatus.RUNNING
+            assert client.post("api/trees/0/continue").json() == {"ok": True}
+            assert next(pauses) is None
+        assert result() is NodeStatus.SUCCESS
+        cleared = client.delete(f"api/trees/0/breakpoints/{ARRIVE}")
+        assert cleared.json() == {"breakpoints": [], "paused": None}
+        # No breakpoint left: a second run does not pause.
+        assert served.run(tree)() is NodeStatus.SUCCESS
 
 
 def test_closing_the_viewer_lets_a_paused_tree_go_on() -> None:
     gates = Gates()
     tree = gates.factory().create_tree_from_text(MAIN)
     app = web.viewer(tree, breakpoints=True)
-    with serve(app, gates) as served:
-        with httpx.Client(base_url=served.url, timeout=WAIT) as client:
-            client.put("api/trees/0/breakpoints/1")  # the Script, ticked first
-            result = served.run(tree)
-            with client.stream("GET", "api/events") as response:
-                # The run may have paused before the stream opened: None first or not.
-                assert next(p for p in _pauses(response) if p is not None) == 1
+    with serve(app, gates) as served, httpx.Client(base_url=served.url, timeout=WAIT) as client:
+        client.put("api/trees/0/breakpoints/1")  # the Script, ticked first
+        result = served.run(tree)
+        with client.stream("GET", "api/events") as response:
+            # The run may have paused before the stream opened: None first or not.
+            assert next(p for p in _pauses(response) if p is not None) == 1
         served.portal.call(app.close)
         served.gates.open("drive")
         assert result() is NodeStatus.SUCCESS
