@@ -189,3 +189,82 @@ def test_a_big_tree_opens_with_its_subtrees_folded(browser: Any) -> None:
         assert len(browser.find_elements(By.CSS_SELECTOR, ".node")) == 61
         browser.find_element(By.CSS_SELECTOR, ".expand-all").click()
         assert len(browser.find_elements(By.CSS_SELECTOR, ".node")) == 2521
+
+
+def _time_label(driver: Any) -> str:
+    return str(driver.find_element(By.CSS_SELECTOR, ".replay .time").text)
+
+
+def test_replay_slider_colours_the_nodes(browser: Any, tmp_path: Path) -> None:
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    from .conftest import write_log
+
+    gates = Gates()
+    app = web.replay_viewer(write_log(tmp_path / "crafted.btlog"))
+    with serve(app, gates) as served:
+        browser.get(served.url)
+        WebDriverWait(browser, WAIT).until(lambda d: d.find_elements(By.CSS_SELECTOR, ".node"))
+        assert _time_label(browser) == "0.000 s / 0.800 s"
+        slider = browser.find_element(By.CSS_SELECTOR, "input.timeline")
+        width = slider.size["width"]
+        # A click at a quarter of the slider: about 0.2 s, "a" RUNNING (0.1 s to 0.4 s).
+        ActionChains(browser).move_to_element_with_offset(slider, -width // 4, 0).click().perform()
+        _wait_colour(browser, "a", RUNNING)
+        assert _colour(browser, "seq") == RUNNING
+        assert _colour(browser, "b") == IDLE
+        # At about 0.6 s: "a" succeeded, "b" RUNNING.
+        ActionChains(browser).move_to_element_with_offset(slider, width // 4, 0).click().perform()
+        _wait_colour(browser, "b", RUNNING)
+        assert _colour(browser, "a") == SUCCESS
+        _screenshot(browser, "viewer-replay.png")
+        # Play runs to the end of the log (0.8 s at real speed): all back to IDLE, faded.
+        browser.find_element(By.CSS_SELECTOR, "button.play").click()
+        WebDriverWait(browser, WAIT).until(lambda d: _time_label(d) == "0.800 s / 0.800 s")
+        _wait_colour(browser, "a", WAS_SUCCESS)
+        assert browser.find_element(By.CSS_SELECTOR, "button.play").text == "Play"
+
+
+def test_breakpoint_pauses_the_tree_until_continue(browser: Any) -> None:
+    gates = Gates()
+    tree = gates.factory().create_tree_from_text(MAIN)
+    with serve(web.viewer(tree, breakpoints=True), gates) as served:
+        browser.get(served.url)
+        WebDriverWait(browser, WAIT).until(lambda d: d.find_elements(By.CSS_SELECTOR, ".node"))
+        _row(browser, "drive").find_element(By.CSS_SELECTOR, ".bp").click()
+        WebDriverWait(browser, WAIT).until(
+            lambda d: "has-bp" in (_row(d, "drive").get_attribute("class") or "")
+        )
+        result = served.run(tree)
+        WebDriverWait(browser, WAIT).until(
+            lambda d: "paused" in (_row(d, "drive").get_attribute("class") or "").split()
+        )
+        label = browser.find_element(By.CSS_SELECTOR, ".paused-at").text
+        assert label == "paused before drive"
+        assert _colour(browser, "drive") == IDLE  # not ticked yet
+        _screenshot(browser, "viewer-breakpoint.png")
+        browser.find_element(By.CSS_SELECTOR, "button.continue").click()
+        _wait_colour(browser, "drive", RUNNING)
+        # The breakpoint stops each tick of "drive", RUNNING ones too (the tree pauses again
+        # at its next tick): removing it lets the tree go on.
+        _row(browser, "drive").find_element(By.CSS_SELECTOR, ".bp").click()
+        WebDriverWait(browser, WAIT).until(
+            lambda d: "has-bp" not in (_row(d, "drive").get_attribute("class") or "")
+        )
+        WebDriverWait(browser, WAIT).until(
+            lambda d: "paused" not in (_row(d, "drive").get_attribute("class") or "").split()
+        )
+        assert browser.find_element(By.CSS_SELECTOR, ".paused-at").text == ""
+        served.gates.open("drive")
+        served.gates.open("align")
+        assert result() is NodeStatus.SUCCESS
+
+
+def test_no_breakpoint_controls_without_the_permission(browser: Any) -> None:
+    gates = Gates()
+    tree = gates.factory().create_tree_from_text(MAIN)
+    with serve(web.viewer(tree), gates) as served:
+        browser.get(served.url)
+        WebDriverWait(browser, WAIT).until(lambda d: d.find_elements(By.CSS_SELECTOR, ".node"))
+        assert not browser.find_elements(By.CSS_SELECTOR, ".bp")
+        assert not browser.find_elements(By.CSS_SELECTOR, "button.continue")
