@@ -51,7 +51,7 @@ def test_refused_without_the_permission() -> None:
         ]:
             answer = client.request(method, path)
             assert (answer.status_code, answer.json()) == (403, REFUSED), (method, path)
-    assert tree.root_node.children[2]._conditions is None  # type: ignore[attr-defined]
+    assert list(tree.iter_nodes())[ARRIVE]._conditions is None
 
 
 def test_pause_before_the_node_then_continue() -> None:
@@ -84,7 +84,7 @@ def test_pause_before_the_node_then_continue() -> None:
             # and the server (same event loop) answers.
             state = client.get("api/trees/0/breakpoints").json()
             assert state == {"breakpoints": [ARRIVE], "paused": ARRIVE}
-            assert tree.root_node.children[2].status is NodeStatus.IDLE
+            assert list(tree.iter_nodes())[ARRIVE].status is NodeStatus.IDLE
             assert tree.root_node.status is NodeStatus.RUNNING
             assert client.post("api/trees/0/continue").json() == {"ok": True}
             assert next(pauses) is None

@@ -60,7 +60,7 @@ def test_statuses_at_any_time(tmp_path: Path) -> None:
         assert "replay" not in trees[0]
         assert trees[1]["replay"]["duration_us"] == 800_000
 
-        def at(t: object) -> list[list[object]]:
+        def at(t: int | str) -> list[list[object]]:
             answer = client.get("api/trees/1/replay", params={"t": t}).json()
             nodes: list[list[object]] = answer["nodes"]
             return nodes
