@@ -3,6 +3,7 @@ on close (BT.CPP's loses the queued ones), sessions, extra data, user statements
 
 from __future__ import annotations
 
+import contextlib
 import sqlite3
 from pathlib import Path
 from typing import Any
@@ -19,7 +20,9 @@ pytestmark = pytest.mark.anyio
 
 
 def _query(path: Path, sql: str) -> list[tuple[Any, ...]]:
-    with sqlite3.connect(path) as db:
+    # closing(): a connection's own `with` commits but does not close (a ResourceWarning
+    # from Python 3.13 on).
+    with contextlib.closing(sqlite3.connect(path)) as db:
         return db.execute(sql).fetchall()
 
 

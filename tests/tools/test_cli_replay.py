@@ -3,6 +3,7 @@ as a SQLite log) printed exactly, a log ``aiobt run`` wrote, the pace options, b
 
 from __future__ import annotations
 
+import contextlib
 import re
 import sqlite3
 from pathlib import Path
@@ -127,8 +128,9 @@ def test_replay_corrupt_sqlite_log(tmp_path: Path) -> None:
 
 def test_replay_sqlite_database_of_something_else(tmp_path: Path) -> None:
     log = tmp_path / "other.db3"
-    with sqlite3.connect(log) as db:
+    with contextlib.closing(sqlite3.connect(log)) as db:
         db.execute("CREATE TABLE t (x)")
+        db.commit()
     done = run_aiobt("replay", str(log))
     assert done.returncode == 2
     assert done.stderr == (

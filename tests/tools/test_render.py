@@ -3,8 +3,10 @@ SubTree's boxes (Hypothesis over random trees), deep trees, escaping in each for
 
 from __future__ import annotations
 
+import sys
 from xml.etree import ElementTree
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -128,6 +130,11 @@ def test_long_lines_are_cut() -> None:
     assert texts[1] is not None and len(texts[1]) == 60 and texts[1].endswith("…")
 
 
+@pytest.mark.skipif(
+    sys.version_info[:2] != (3, 11),
+    reason="docs/images/patrol.svg is made on CI's main Python (3.11): Python 3.12's float "
+    "sum() is more exact, so a coordinate can round the other way in the last digit",
+)
 def test_the_picture_in_the_docs_is_current() -> None:
     """docs/images/patrol.svg is `aiobt render docs/trees/patrol.xml --format svg --engine
     builtin` (regenerate it with `make docs-images`)."""

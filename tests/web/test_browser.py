@@ -70,6 +70,11 @@ def _find(name: str) -> str | None:
 
 @pytest.fixture(scope="module")
 def browser(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    if os.environ.get("AIOBT_SKIP_BROWSER"):
+        pytest.skip(
+            "AIOBT_SKIP_BROWSER is set: CI runs the browser tests once, with the main Python "
+            "(they test the page, not the Python version)"
+        )
     chromium = _find("chromium") or _find("chromium-browser")
     driver_path = _find("chromedriver")
     if chromium is None or driver_path is None:
