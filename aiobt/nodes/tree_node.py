@@ -10,8 +10,7 @@ __all__ = ("Conditions", "NodeConfig", "TreeNode")
 
 import functools
 from collections.abc import Callable, Iterator, Mapping
-from time import time as _time
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 
 from ..blackboard import EMPTY
 from ..convert import INT64_MAX, INT64_MIN, cast_value, convert_from_string
@@ -21,7 +20,7 @@ from ..script import to_bool
 from ..status import NodeStatus, NodeType
 
 if TYPE_CHECKING:
-    from .._context import StatusCallback, TreeContext
+    from .._context import TreeContext
     from ..blackboard import Blackboard
 
 IDLE = NodeStatus.IDLE
@@ -116,7 +115,16 @@ class NodeConfig:
         self.conditions: dict[str, str] = dict(conditions or {})
 
 
-_NO_OBSERVERS: list[StatusCallback] = []
+class _Sink(Protocol):
+    def append(self, item: TreeNode | NodeStatus, /) -> None: ...
+
+
+class _Trace(Protocol):
+    """What an observed node records its changes into (aiobt/observers/_recorder.py)."""
+
+    sink: _Sink
+
+
 #: ``get_input()`` without a default.
 _NO_VALUE: Any = object()
 
@@ -153,7 +161,9 @@ class TreeNode:
         self.uid = config.uid
         self.registration_id: str = type(self).__name__
         self._conditions: Conditions | None = None
-        self._observers: list[StatusCallback] = _NO_OBSERVERS
+        #: The tree's recorder while anything observes the tree, else None: a change is
+        #: recorded as ``node, prev, status`` appended to its sink (observers/_recorder.py).
+        self._trace: _Trace | None = None
         self._context: TreeContext | None = None
         self._parent: TreeNode | None = None
         #: This node's index among its parent's children.
@@ -219,8 +229,12 @@ class TreeNode:
             else:
                 # set_status inlined: this is the hottest line of the runtime.
                 self.status = result
-                if self._observers:
-                    self._notify(prev, result)
+                trace = self._trace
+                if trace is not None:  # three C-level appends when only batch loggers observe
+                    sink = trace.sink
+                    sink.append(self)
+                    sink.append(prev)
+                    sink.append(result)
         if result is RUNNING and self._forwards_quiet:
             child = self._quiet_source()
             self._quiet = child is not None and child._quiet
@@ -266,7 +280,7 @@ class TreeNode:
         notifies nothing."""
         if self._idle_when_skipped and self.status is not IDLE:
             self.reset_status()
-        if self._observers and self.status is IDLE:
+        if self._trace is not None and self.status is IDLE:
             self._notify(IDLE, SKIPPED)
             self._notify(SKIPPED, IDLE)
 
@@ -354,28 +368,34 @@ class TreeNode:
         prev = self.status
         if prev is not status:
             self.status = status
-            if self._observers:
-                self._notify(prev, status)
+            trace = self._trace
+            if trace is not None:
+                sink = trace.sink
+                sink.append(self)
+                sink.append(prev)
+                sink.append(status)
 
     def reset_status(self) -> None:
         """Put the node back to IDLE (notifying observers if it was not IDLE)."""
         prev = self.status
         if prev is not IDLE:
             self.status = IDLE
-            if self._observers:
-                self._notify(prev, IDLE)
+            trace = self._trace
+            if trace is not None:
+                sink = trace.sink
+                sink.append(self)
+                sink.append(prev)
+                sink.append(IDLE)
 
     def _notify(self, prev: NodeStatus, status: NodeStatus) -> None:
-        observers = self._observers
-        context = self._context
-        # The loop's clock anchored to the wall clock (virtual under aiobt.testing).
-        timestamp = context.observer_time() if context is not None else _time()
-        if len(observers) == 1:  # the common case (one StatusChangeLogger, or the batch buffer)
-            observers[0](timestamp, self, prev, status)
-            return
-        # A copy: a callback may close its logger, which removes it from the list.
-        for callback in tuple(observers):
-            callback(timestamp, self, prev, status)
+        """Record the change ``prev -> status`` for the tree's observers (set_status and
+        reset_status do it inline). The recorder timestamps it and calls the callbacks."""
+        trace = self._trace
+        if trace is not None:
+            sink = trace.sink
+            sink.append(self)
+            sink.append(prev)
+            sink.append(status)
 
     def _wake(self) -> None:
         """Something this quiet node waits for happened: make it and its quiet ancestors

@@ -9,6 +9,7 @@ from types import TracebackType
 from typing import TYPE_CHECKING
 
 from ..status import NodeStatus
+from ._recorder import recorder_of
 
 if TYPE_CHECKING:
     from ..nodes.tree_node import TreeNode
@@ -29,15 +30,16 @@ class StatusChangeLogger:
     it; ``close()`` (or leaving ``with logger:``) unsubscribes.
 
     The loggers of ``aiobt.loggers`` and ``TreeObserver`` are ``BatchLogger`` s instead: they
-    show SKIPPED, and take the changes in batches, which costs the tick less.
+    show SKIPPED, and take the changes in batches, which costs the tick much less (a callback
+    per change costs about what the tick of that node costs).
     """
 
     def __init__(self, tree: Tree) -> None:
         self.enabled = True
         self.transition_to_idle = True
         self.show_skipped = False
-        self._observers = tree._context.observers
-        self._observers.append(self._on_change)
+        self._recorder = recorder_of(tree)
+        self._recorder.add_callback(self._on_change)
         self._closed = False
 
     def _on_change(
@@ -63,7 +65,7 @@ class StatusChangeLogger:
         """Stop observing the tree."""
         if not self._closed:
             self._closed = True
-            self._observers.remove(self._on_change)
+            self._recorder.remove_callback(self._on_change)
 
     def __enter__(self) -> StatusChangeLogger:
         return self

@@ -1,19 +1,19 @@
 """BatchLogger: observers that take a tree's status changes in batches, off the hot path.
 
 A tick of a wide tree makes thousands of status changes; calling every logger for each one
-would multiply the cost of the tick. Instead, every ``BatchLogger`` of a tree shares one
-``_TransitionBuffer``: a single observer (through ``TreeNode._notify``, like any
-``StatusChangeLogger``) that appends ``(timestamp, node, prev, status)`` to a list. The
-list is handed to each logger's ``consume()`` in order:
+would multiply the cost of the tick. Instead the tick records each change as one C-level
+list append (see ``_recorder``), and the changes are handed to each logger in order:
 
-* when it holds ``BATCH_SIZE`` transitions, or ``FLUSH_INTERVAL`` seconds passed since the
-  last hand-over (checked on each transition, so while the tree changes);
+* at the end of a tick, once ``BATCH_SIZE`` changes are waiting or ``FLUSH_INTERVAL``
+  seconds have passed since the last hand-over;
 * when any of the tree's batch loggers is flushed, closed, enabled, disabled or queried
   (``TreeObserver`` statistics are always up to date when read);
-* when a logger joins or leaves, so that each one gets exactly the transitions of its
-  lifetime.
+* when a logger joins or leaves, so that each one gets exactly the changes of its lifetime.
 
-Timestamps are ``time.time()`` seconds, taken once per transition by ``TreeNode._notify``.
+Timestamps are ``TreeContext.observer_time()`` seconds (the event loop's clock anchored to
+the wall clock: virtual under ``aiobt.testing``): one per tick, taken when the tick starts,
+for every change of that tick; one per change outside ticks (a halt from ``halt_tree()``).
+
 An exception raised by ``consume()`` does not break the tick: that logger is stopped and the
 error is raised by its next ``flush()`` or ``close()``.
 """
@@ -22,103 +22,24 @@ from __future__ import annotations
 
 __all__ = ("BATCH_SIZE", "FLUSH_INTERVAL", "BatchLogger", "Transition")
 
-import weakref
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from types import TracebackType
-from typing import TYPE_CHECKING, Final
+from typing import TYPE_CHECKING
 
 from ..status import NodeStatus
+from ._recorder import BATCH_SIZE, FLUSH_INTERVAL, recorder_of
+from ._segments import Batch
 
 if TYPE_CHECKING:
     from typing_extensions import Self
 
-    from .._context import TreeContext
     from ..nodes.tree_node import TreeNode
     from ..tree import Tree
 
-#: One status change: ``(time.time() seconds, node, previous status, new status)``.
+#: One status change: ``(timestamp in seconds, node, previous status, new status)``.
 Transition = tuple[float, "TreeNode", NodeStatus, NodeStatus]
 
-#: Transitions kept before they are handed to the loggers.
-BATCH_SIZE: Final = 1024
-#: Seconds after which pending transitions are handed over anyway (while the tree changes).
-FLUSH_INTERVAL: Final = 0.1
-
 IDLE = NodeStatus.IDLE
-
-
-class _TransitionBuffer:
-    """The one recorder of a tree shared by its batch loggers (see the module docstring)."""
-
-    def __init__(self, context: TreeContext) -> None:
-        self._observers = context.observers
-        self.loggers: list[BatchLogger] = []
-        records: list[Transition] = []
-        self._records = records
-        append = records.append
-        deadline = 0.0
-
-        def record(timestamp: float, node: TreeNode, prev: NodeStatus, status: NodeStatus) -> None:
-            nonlocal deadline
-            append((timestamp, node, prev, status))
-            if timestamp >= deadline or len(records) >= BATCH_SIZE:
-                deadline = timestamp + FLUSH_INTERVAL
-                self.deliver()
-
-        self._record: Callable[[float, TreeNode, NodeStatus, NodeStatus], None] = record
-
-    def deliver(self) -> None:
-        """Hand the pending transitions to every logger, in order."""
-        records = self._records
-        if not records:
-            return
-        batch = records[:]
-        records.clear()
-        for logger in tuple(self.loggers):
-            logger._receive(batch)
-
-    def attach(self, logger: BatchLogger) -> None:
-        self.deliver()
-        if not self.loggers:
-            self._observers.append(self._record)
-        self.loggers.append(logger)
-
-    def detach(self, logger: BatchLogger) -> None:
-        self.deliver()
-        self.loggers.remove(logger)
-        if not self.loggers:
-            self._observers.remove(self._record)
-
-
-_BUFFERS: weakref.WeakKeyDictionary[TreeContext, _TransitionBuffer] = weakref.WeakKeyDictionary()
-
-
-def _buffer_of(tree: Tree) -> _TransitionBuffer:
-    context = tree._context
-    buffer = _BUFFERS.get(context)
-    if buffer is None:
-        buffer = _BUFFERS[context] = _TransitionBuffer(context)
-    return buffer
-
-
-class _DirectFeed:
-    """A logger's own observer, for loggers that must see each change when it happens."""
-
-    def __init__(self, context: TreeContext, logger: BatchLogger) -> None:
-        self._observers = context.observers
-        receive = logger._receive
-
-        def record(timestamp: float, node: TreeNode, prev: NodeStatus, status: NodeStatus) -> None:
-            receive([(timestamp, node, prev, status)])
-
-        self._record = record
-        self._observers.append(record)
-
-    def deliver(self) -> None:
-        """Nothing is ever pending."""
-
-    def detach(self, logger: BatchLogger) -> None:
-        self._observers.remove(self._record)
 
 
 class BatchLogger:
@@ -132,9 +53,9 @@ class BatchLogger:
 
     Args:
         tree: the tree to observe.
-        batched: share the tree's buffer (the default). ``False`` calls ``consume`` with each
-            change as it happens (one call per change: use it only when ``consume`` must see
-            the tree at that very moment).
+        batched: take the changes in batches (the default). ``False`` calls ``consume`` with
+            each change as it happens, with its own timestamp (one call per change: use it
+            only when ``consume`` must see the tree at that very moment).
     """
 
     def __init__(self, tree: Tree, *, batched: bool = True) -> None:
@@ -143,17 +64,21 @@ class BatchLogger:
         self._enabled = True
         self._closed = False
         self._error: BaseException | None = None
-        self._buffer: _TransitionBuffer | _DirectFeed
+        self._batched = batched
+        self._recorder = recorder_of(tree)
         if batched:
-            buffer = _buffer_of(tree)
-            buffer.attach(self)
-            self._buffer = buffer
+            self._recorder.attach(self)
         else:
-            self._buffer = _DirectFeed(tree._context, self)
+            self._recorder.add_callback(self._on_change)
 
     # -- what subclasses implement ------------------------------------------------------------
     def consume(self, transitions: Sequence[Transition]) -> None:
         """Called with the transitions since the last call, in order. Override it."""
+
+    def _consume_batch(self, batch: Batch) -> None:
+        """Take a batch as the recorder delivers it. aiobt's loggers override this to work on
+        the codes directly; by default, ``consume`` gets the batch as transitions."""
+        self.consume(batch.transitions())
 
     def _flush_output(self) -> None:
         """Push what ``consume`` wrote to the output (a file's buffer...)."""
@@ -170,27 +95,40 @@ class BatchLogger:
     @enabled.setter
     def enabled(self, flag: bool) -> None:
         if flag != self._enabled:
-            self._buffer.deliver()  # the pending ones belong to the old setting
+            self._drain()  # the pending ones belong to the old setting
             self._enabled = flag
 
     @property
     def closed(self) -> bool:
         return self._closed
 
-    def _receive(self, batch: list[Transition]) -> None:
+    def _receive(self, batch: Batch) -> None:
         if not self._enabled or self._error is not None:
             return
         if not self.transition_to_idle:
-            batch = [t for t in batch if t[3] is not IDLE]
+            batch = batch.without_idle()
         try:
-            self.consume(batch)
+            self._consume_batch(batch)
+        except Exception as exc:  # the tick goes on; flush() or close() reports it
+            self._error = exc
+
+    def _on_change(
+        self, timestamp: float, node: TreeNode, prev: NodeStatus, status: NodeStatus
+    ) -> None:
+        """An unbatched logger's callback, on each change."""
+        if not self._enabled or self._error is not None:
+            return
+        if status is IDLE and not self.transition_to_idle:
+            return
+        try:
+            self.consume([(timestamp, node, prev, status)])
         except Exception as exc:  # the tick goes on; flush() or close() reports it
             self._error = exc
 
     def _drain(self) -> None:
         """Make sure ``consume`` has seen every transition so far."""
-        if not self._closed:
-            self._buffer.deliver()
+        if not self._closed and self._batched:
+            self._recorder.deliver()
 
     def _raise_error(self) -> None:
         error = self._error
@@ -219,7 +157,10 @@ class BatchLogger:
         if self._closed:
             return
         try:
-            self._buffer.detach(self)
+            if self._batched:
+                self._recorder.detach(self)
+            else:
+                self._recorder.remove_callback(self._on_change)
         finally:
             self._closed = True
             try:

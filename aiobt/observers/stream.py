@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import anyio
 
 from ..status import NodeStatus
+from ._recorder import recorder_of
 
 if TYPE_CHECKING:
     from ..nodes.tree_node import TreeNode
@@ -51,8 +52,8 @@ class ChangeStream:
         #: Changes dropped because the reader was more than ``max_buffer`` behind.
         self.dropped = 0
         self._buffer: deque[StatusChange] = deque()
-        self._observers = tree._context.observers
-        self._observers.append(self._on_change)
+        self._recorder = recorder_of(tree)
+        self._recorder.add_callback(self._on_change)
         self._ready: anyio.Event | None = None
         self._closed = False
 
@@ -88,7 +89,7 @@ class ChangeStream:
         """Unsubscribe; a reader waiting gets the changes still buffered, then the end."""
         if not self._closed:
             self._closed = True
-            self._observers.remove(self._on_change)
+            self._recorder.remove_callback(self._on_change)
             ready = self._ready
             if ready is not None:
                 self._ready = None

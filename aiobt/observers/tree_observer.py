@@ -20,12 +20,15 @@ from __future__ import annotations
 
 __all__ = ("NodeStatistics", "TreeObserver")
 
+from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from itertools import compress
+from typing import TYPE_CHECKING, Final
 
 from ..errors import NodeLookupError
 from ..status import NodeStatus
+from ._segments import CODES_PER_NODE, Batch, Pattern
 from .batch import BatchLogger, Transition
 
 if TYPE_CHECKING:
@@ -35,6 +38,41 @@ IDLE = NodeStatus.IDLE
 SUCCESS = NodeStatus.SUCCESS
 FAILURE = NodeStatus.FAILURE
 SKIPPED = NodeStatus.SKIPPED
+_STATUSES: Final = tuple(NodeStatus)
+#: By ``code % 5`` (the new status): is it a completion (SUCCESS or FAILURE)?
+_COMPLETED: Final = [status in (SUCCESS, FAILURE) for status in _STATUSES]
+
+
+class _Summary:
+    """What one pattern does to the statistics, whatever the pattern's time."""
+
+    __slots__ = ("counts", "last")
+
+    def __init__(self, pattern: Pattern, uids: Sequence[int]) -> None:
+        codes = pattern.codes
+        per_status: Counter[tuple[int, int]] = Counter()
+        for code, count in Counter(codes).items():
+            index, rest = divmod(code, CODES_PER_NODE)
+            status = rest % 5
+            if status:  # changes back to IDLE are not transitions
+                per_status[uids[index], status] += count
+        #: ``(uid, status, count)`` of the changes to each status but IDLE.
+        self.counts = [(uid, _STATUSES[status], n) for (uid, status), n in per_status.items()]
+        # The last change of each node, and its last completion (dicts keep the last value).
+        indexes = map(CODES_PER_NODE.__rfloordiv__, codes)
+        last = dict(zip(indexes, codes, strict=True))
+        completions = list(compress(codes, map(_COMPLETED.__getitem__, map((5).__rmod__, codes))))
+        completed_nodes = map(CODES_PER_NODE.__rfloordiv__, completions)
+        completed = dict(zip(completed_nodes, completions, strict=True))
+        #: ``(uid, status after the pattern, last completion or None)`` of each node in it.
+        self.last = [
+            (
+                uids[index],
+                _STATUSES[code % 5],
+                _STATUSES[completed[index] % 5] if index in completed else None,
+            )
+            for index, code in last.items()
+        ]
 
 
 @dataclass
@@ -72,7 +110,47 @@ class TreeObserver(BatchLogger):
         self._statistics: dict[int, NodeStatistics] = {
             uid: NodeStatistics() for uid in self._uid_to_path
         }
+        #: The uid of each node index of the recorder's codes.
+        self._uids: list[int] | None = None
         super().__init__(tree)
+
+    def _consume_batch(self, batch: Batch) -> None:
+        # Each distinct pattern once: how often it occurred and when it last did, in the
+        # order of their last occurrences (a dict re-inserted keeps that order).
+        occurrences: dict[Pattern, tuple[int, float]] = {}
+        for pattern, time in batch.segments:
+            seen = occurrences.pop(pattern, None)
+            occurrences[pattern] = (1 if seen is None else seen[0] + 1, time)
+        uids = self._uids_of(batch)
+        statistics = self._statistics
+        for pattern, (occurred, time) in occurrences.items():
+            summary: _Summary = pattern.derive(_Summary, lambda p: _Summary(p, uids))
+            for uid, status, count in summary.counts:
+                stats = statistics.get(uid)
+                if stats is None:
+                    stats = statistics[uid] = NodeStatistics()
+                count *= occurred
+                stats.transitions_count += count
+                if status is SUCCESS:
+                    stats.success_count += count
+                elif status is FAILURE:
+                    stats.failure_count += count
+                elif status is SKIPPED:
+                    stats.skip_count += count
+            for uid, current, completion in summary.last:
+                stats = statistics.get(uid)
+                if stats is None:
+                    stats = statistics[uid] = NodeStatistics()
+                stats.current_status = current
+                stats.last_timestamp = time
+                if completion is not None:
+                    stats.last_result = completion
+
+    def _uids_of(self, batch: Batch) -> list[int]:
+        uids = self._uids
+        if uids is None or len(uids) != len(batch.nodes):
+            uids = self._uids = [node.uid for node in batch.nodes]
+        return uids
 
     def consume(self, transitions: Sequence[Transition]) -> None:
         statistics = self._statistics

@@ -375,7 +375,6 @@ class _Builder:
     def _install(self, node: TreeNode, registration_id: str, conditions: Conditions) -> None:
         node.registration_id = registration_id
         node._context = self.context
-        node._observers = self.context.observers
         node._conditions = conditions if conditions.has_any() else None
 
     def _script(self, element: NodeElement, attribute: str, code: str) -> Any:

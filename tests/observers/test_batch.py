@@ -8,7 +8,7 @@ import pytest
 
 import aiobt
 from aiobt import BatchLogger, NodeStatus, StatusChangeLogger
-from aiobt.observers.batch import BATCH_SIZE, Transition
+from aiobt.observers.batch import Transition
 from aiobt.testing import wrap_main
 
 pytestmark = pytest.mark.anyio
@@ -70,16 +70,6 @@ async def test_unbatched_logger_sees_each_change_when_it_happens() -> None:
     assert recorder.lines == SKIP_LINES
     assert recorder.calls == len(SKIP_LINES)
     assert all(recorder.live)
-
-
-async def test_a_full_buffer_is_handed_over_during_the_run() -> None:
-    tree = _tree("<Sequence>" + "<AlwaysSuccess/>" * BATCH_SIZE + "</Sequence>")
-    recorder = Recorder(tree)
-    await tree.tick_while_running()
-    assert recorder.calls >= 2  # the first transition, then a full buffer
-    assert len(recorder.lines) < 2 * BATCH_SIZE + 3  # not everything yet
-    recorder.close()
-    assert len(recorder.lines) == 2 * BATCH_SIZE + 3  # the Sequence: 3
 
 
 class Failing(BatchLogger):
