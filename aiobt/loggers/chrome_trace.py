@@ -19,10 +19,11 @@ __all__ = ("ChromeTraceBuilder", "ChromeTraceLogger", "write_chrome_trace_from_b
 
 import json
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Final
+from typing import TYPE_CHECKING, Any, Final
 
+from ..observers._segments import CODES_PER_NODE, Batch, Pattern
 from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..status import NodeStatus
 from ._files import open_text, writing
@@ -35,6 +36,9 @@ if TYPE_CHECKING:
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
 SKIPPED = NodeStatus.SKIPPED
+_STATUSES: Final = tuple(NodeStatus)
+#: The key of what a pattern's changes do to a trace (``ChromeTraceBuilder._actions_of``).
+_ACTIONS: Final = object()
 
 _PID: Final = 1
 _STATUS_NAMES: Final = tuple(status.name for status in NodeStatus)
@@ -91,25 +95,78 @@ class ChromeTraceBuilder:
             text = self._texts[uid] = _NodeText(LoggedNode(uid, f"uid {uid}", f"uid {uid}", "", ""))
         return text
 
-    def add(self, time_us: int, uid: int, status: NodeStatus) -> str | None:
-        """The event one change makes (``time_us`` since the trace's start), if any."""
-        prev = self._status.get(uid, IDLE)
+    def add(
+        self, time_us: int, uid: int, status: NodeStatus, prev: NodeStatus | None = None
+    ) -> str | None:
+        """The event one change makes (``time_us`` since the trace's start), if any.
+
+        ``prev`` is the status before the change; by default, the one of the last change of
+        that node given here (a ``.btlog`` has no previous status).
+        """
+        if prev is None:
+            prev = self._status.get(uid, IDLE)
         self._status[uid] = status
         if status is RUNNING:
             self._started[uid] = time_us
             return None
         if prev is RUNNING:
-            start = self._started.pop(uid, time_us)
-            slice_ = self._text(uid).slice
-            return (
-                f'{{"ph":"X","ts":{start},"dur":{time_us - start},{slice_}'
-                f'"{_STATUS_NAMES[status]}"}}}}'
-            )
+            return self.slice(uid, self._started.pop(uid, time_us), time_us, status)
         if status is IDLE:
             return None
+        return f'{{"ts":{time_us},{self.instant_head(uid, status)}"{_STATUS_NAMES[status]}"}}}}'
+
+    def slice(self, uid: int, start: int, end: int, status: NodeStatus) -> str:
+        """The event of a RUNNING period of ``uid`` that ``status`` ended."""
+        return (
+            f'{{"ph":"X","ts":{start},"dur":{end - start},{self._text(uid).slice}'
+            f'"{_STATUS_NAMES[status]}"}}}}'
+        )
+
+    def instant_head(self, uid: int, status: NodeStatus) -> str:
+        """An instant event after its ``"ts":...,`` (its status last)."""
         text = self._text(uid)
-        head = text.skipped if status is SKIPPED else text.instant
-        return f'{{"ts":{time_us},{head}"{_STATUS_NAMES[status]}"}}}}'
+        return text.skipped if status is SKIPPED else text.instant
+
+    def add_batch(self, batch: Batch, origin: float) -> list[str]:
+        """The events of a batch of changes (times in seconds, ``origin`` the trace's start)
+        as texts of events joined by ``,\n``."""
+        started = self._started
+        texts: list[str] = []
+        for pattern, timestamp in batch.segments:
+            now = int((timestamp - origin) * 1e6)
+            head = f'{{"ts":{now},'
+            joiner = ",\n" + head
+            for action in pattern.derive(_ACTIONS, self._actions_of(batch)):
+                if type(action) is list:  # a run of instant events
+                    texts.append(head + joiner.join(action))
+                elif action[1] is RUNNING:
+                    started[action[0]] = now
+                else:
+                    uid, status = action
+                    texts.append(self.slice(uid, started.pop(uid, now), now, status))
+        return texts
+
+    def _actions_of(self, batch: Batch) -> Callable[[Pattern], list[Any]]:
+        def actions(pattern: Pattern) -> list[Any]:
+            """What each change does: start a slice ``(uid, RUNNING)``, end one
+            ``(uid, status)``, or add an instant event (runs of them: lists of their texts
+            after ``"ts":...,``); a change back to IDLE after no RUNNING does nothing."""
+            out: list[Any] = []
+            for code in pattern.codes:
+                index, rest = divmod(code, CODES_PER_NODE)
+                prev, status = _STATUSES[rest // 5], _STATUSES[rest % 5]
+                uid = batch.nodes[index].uid
+                if status is RUNNING or prev is RUNNING:
+                    out.append((uid, status))
+                elif status is not IDLE:
+                    text = f'{self.instant_head(uid, status)}"{_STATUS_NAMES[status]}"}}}}'
+                    if out and type(out[-1]) is list:
+                        out[-1].append(text)
+                    else:
+                        out.append([text])
+            return out
+
+        return actions
 
     def finish(self, time_us: int) -> list[str]:
         """Slices for the nodes still RUNNING at ``time_us`` (status ``RUNNING``)."""
@@ -171,17 +228,26 @@ class ChromeTraceLogger(BatchLogger):
         self._file.events(self._builder.metadata())
         super().__init__(tree)
 
+    def _consume_batch(self, batch: Batch) -> None:
+        self._file.events(self._builder.add_batch(batch, self.start_us / 1e6))
+        self._flush_every_interval(batch.last_time)
+
     def consume(self, transitions: Sequence[Transition]) -> None:
+        """Each transition as it comes (``_consume_batch`` does the same faster)."""
         add = self._builder.add
         origin = self.start_us / 1e6
         events = [
             event
-            for timestamp, node, _prev, status in transitions
-            if (event := add(int((timestamp - origin) * 1e6), node.uid, status)) is not None
+            for timestamp, node, prev, status in transitions
+            if (event := add(int((timestamp - origin) * 1e6), node.uid, status, prev)) is not None
         ]
         self._file.events(events)
-        if transitions and transitions[-1][0] - self._last_flush >= FLUSH_INTERVAL:
-            self._last_flush = transitions[-1][0]
+        if transitions:
+            self._flush_every_interval(transitions[-1][0])
+
+    def _flush_every_interval(self, last_time: float) -> None:
+        if last_time - self._last_flush >= FLUSH_INTERVAL:
+            self._last_flush = last_time
             self._file.flush()
 
     def _flush_output(self) -> None:

@@ -21,16 +21,25 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Final
 
 from ..errors import LoggerError
+from ..observers._segments import Batch, Pattern
 from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
+from ..status import NodeStatus
 from ..xml.writer import write_tree_to_xml
 from ._files import open_binary, writing
 from .btlog import _HEADER, _START, MAGIC, RECORD, VERSION
 from .node_table import check_uint16_uids
 
 if TYPE_CHECKING:
+    from ..nodes.tree_node import TreeNode
     from ..tree import Tree
 
 _MICROSECONDS: Final = (1 << 48) - 1
+
+
+def _tail(node: TreeNode, prev: NodeStatus, status: NodeStatus) -> bytes:
+    """The last 3 bytes of a record: the uint16 uid and the status (the first 6 are the
+    time, the same for a whole segment)."""
+    return node.uid.to_bytes(2, "little") + bytes((status,))
 
 
 class FileLogger2(BatchLogger):
@@ -67,7 +76,32 @@ class FileLogger2(BatchLogger):
         with writing("FileLogger2", self.path):
             self._file.write(data)
 
+    def _consume_batch(self, batch: Batch) -> None:
+        # Each segment's changes share their time: its 6 bytes joined between the records'
+        # tails (derived once per pattern) make the segment's records, at C speed.
+        table = self._recorder.table(_tail, _tail)
+
+        def tails(pattern: Pattern) -> list[bytes]:
+            return list(map(table.__getitem__, pattern.codes))
+
+        origin = self.start_us / 1e6
+        mask = _MICROSECONDS
+        parts: list[bytes] = []
+        for pattern, timestamp in batch.segments:
+            # int() truncates, as BT.CPP's duration_cast does.
+            prefix = (int((timestamp - origin) * 1e6) & mask).to_bytes(6, "little")
+            parts.append(prefix)
+            parts.append(prefix.join(pattern.derive(_tail, tails)))
+        self._write(b"".join(parts))
+        self._flush_every_interval(batch.last_time)
+
+    def _flush_every_interval(self, last_time: float) -> None:
+        if last_time - self._last_flush >= FLUSH_INTERVAL:
+            self._last_flush = last_time
+            self._flush_output()
+
     def consume(self, transitions: Sequence[Transition]) -> None:
+        """Each transition as it comes (``_consume_batch`` does the same faster)."""
         pack = RECORD.pack
         # Microseconds since the start, in 48 bits; int() truncates, as BT.CPP's
         # duration_cast does. start is 1e6 times too large: subtract it in seconds.
@@ -81,9 +115,8 @@ class FileLogger2(BatchLogger):
                 ]
             )
         )
-        if transitions and transitions[-1][0] - self._last_flush >= FLUSH_INTERVAL:
-            self._last_flush = transitions[-1][0]
-            self._flush_output()
+        if transitions:
+            self._flush_every_interval(transitions[-1][0])
 
     def _flush_output(self) -> None:
         with writing("FileLogger2", self.path):

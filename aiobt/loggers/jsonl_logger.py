@@ -22,10 +22,11 @@ __all__ = ("SCHEMA", "JsonLinesLogger")
 
 import json
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Final, TextIO
 
+from ..observers._segments import CODES_PER_NODE, Batch, Pattern, running_changes
 from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..status import NodeStatus
 from ._files import open_text, writing
@@ -38,8 +39,59 @@ if TYPE_CHECKING:
 SCHEMA: Final = "aiobt.jsonl/1"
 
 RUNNING = NodeStatus.RUNNING
+_RUNNING: Final = int(RUNNING)
+_STATUSES: Final = tuple(NodeStatus)
 #: Status names by value (``NodeStatus.name`` is a property, slower than an index).
 _STATUS_NAMES: Final = tuple(status.name for status in NodeStatus)
+
+
+def _node_fields(node: TreeNode) -> str:
+    return f'"uid":{node.uid},"path":{_dumps(node.full_path)}'
+
+
+def _fragment(node: TreeNode, prev: NodeStatus, status: NodeStatus, duration: str = "") -> str:
+    """A transition line after its time: ``"time_us":...,`` is the segment's."""
+    return (
+        f'{_node_fields(node)},"prev":"{_STATUS_NAMES[prev]}",'
+        f'"status":"{_STATUS_NAMES[status]}"{duration}}}\n'
+    )
+
+
+class _Lines:
+    """A pattern's lines after their times, and the changes to or from RUNNING."""
+
+    __slots__ = ("fragments", "nodes", "running", "variants")
+
+    def __init__(
+        self, pattern: Pattern, table: Mapping[int, str], nodes: Sequence[TreeNode]
+    ) -> None:
+        self.fragments = list(map(table.__getitem__, pattern.codes))
+        self.nodes = nodes
+        #: ``(position, code, uid, ends a period)``; the others start one.
+        self.running = [
+            (k, code, nodes[code // CODES_PER_NODE].uid, (code % CODES_PER_NODE) // 5 == _RUNNING)
+            for k, code in running_changes(pattern)
+        ]
+        #: The fragments with the durations of the ending changes (None: not known).
+        self.variants: dict[tuple[int | None, ...], list[str]] = {}
+
+    def with_durations(self, durations: tuple[int | None, ...]) -> list[str]:
+        fragments = self.variants.get(durations)
+        if fragments is None:
+            fragments = self.fragments.copy()
+            ends = [(k, code) for k, code, _, ends in self.running if ends]
+            for (k, code), duration in zip(ends, durations, strict=True):
+                if duration is not None:
+                    index, rest = divmod(code, CODES_PER_NODE)
+                    fragments[k] = _fragment(
+                        self.nodes[index],
+                        _STATUSES[rest // 5],
+                        _STATUSES[rest % 5],
+                        f',"duration_us":{duration}',
+                    )
+            if len(self.variants) < 16:
+                self.variants[durations] = fragments
+        return fragments
 
 
 def _parents(tree: Tree) -> dict[int, int | None]:
@@ -82,9 +134,7 @@ class JsonLinesLogger(BatchLogger):
         nodes = sorted((node for info in tree.subtrees for node in info.nodes), key=_uid)
         #: uid -> the JSON text of `"uid":..,"path":..` (lines are formatted, not dumped:
         #: json.dumps per change would cost the tick ten times more).
-        self._node_fields = {
-            node.uid: f'"uid":{node.uid},"path":{_dumps(node.full_path)}' for node in nodes
-        }
+        self._node_fields = {node.uid: _node_fields(node) for node in nodes}
         header = {
             "type": "tree",
             "schema": SCHEMA,
@@ -109,7 +159,44 @@ class JsonLinesLogger(BatchLogger):
         with writing("JsonLinesLogger", self.name):
             self._stream.write(text)
 
+    def _consume_batch(self, batch: Batch) -> None:
+        # A segment's lines share their time: its prefix joined between the lines' ends
+        # (derived once per pattern) makes them.
+        table = self._recorder.table(_fragment, _fragment)
+
+        def lines_of(pattern: Pattern) -> _Lines:
+            return _Lines(pattern, table, batch.nodes)
+
+        started = self._started
+        parts: list[str] = []
+        for pattern, timestamp in batch.segments:
+            now = int(timestamp * 1e6)
+            lines = pattern.derive(_Lines, lines_of)
+            fragments = lines.fragments
+            if lines.running:
+                durations: list[int | None] = []
+                for _, _, uid, ends in lines.running:
+                    if ends:
+                        start = started.pop(uid, None)
+                        durations.append(None if start is None else now - start)
+                    else:
+                        started[uid] = now
+                if durations.count(None) != len(durations):
+                    fragments = lines.with_durations(tuple(durations))
+            prefix = f'{{"type":"transition","time_us":{now},'
+            parts.append(prefix)
+            parts.append(prefix.join(fragments))
+        self._count += len(batch)
+        self._write("".join(parts))
+        self._flush_every_interval(batch.last_time)
+
+    def _flush_every_interval(self, last_time: float) -> None:
+        if last_time - self._last_flush >= FLUSH_INTERVAL:
+            self._last_flush = last_time
+            self._flush_output()
+
     def consume(self, transitions: Sequence[Transition]) -> None:
+        """Each transition as it comes (``_consume_batch`` does the same faster)."""
         lines: list[str] = []
         started = self._started
         fields = self._node_fields
@@ -119,7 +206,7 @@ class JsonLinesLogger(BatchLogger):
             uid = node.uid
             node_fields = fields.get(uid)
             if node_fields is None:
-                node_fields = fields[uid] = f'"uid":{uid},"path":{_dumps(node.full_path)}'
+                node_fields = fields[uid] = _node_fields(node)
             duration = ""
             if prev is RUNNING:
                 start = started.pop(uid, None)
@@ -134,9 +221,8 @@ class JsonLinesLogger(BatchLogger):
         self._count += len(lines)
         if lines:
             self._write("\n".join(lines) + "\n")
-        if transitions and transitions[-1][0] - self._last_flush >= FLUSH_INTERVAL:
-            self._last_flush = transitions[-1][0]
-            self._flush_output()
+        if transitions:
+            self._flush_every_interval(transitions[-1][0])
 
     def _flush_output(self) -> None:
         with writing("JsonLinesLogger", self.name):

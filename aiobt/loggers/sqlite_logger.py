@@ -21,24 +21,25 @@ Differs from BT.CPP: every row is kept when the logger is closed (BT.CPP's write
 drops the rows still queued), rows are inserted in one transaction per batch (BT.CPP: one
 autocommitted INSERT per row), a skipped node is logged (SKIPPED then IDLE), and the
 duration of a RUNNING period whose start the logger did not see is 0 (BT.CPP: the absolute
-timestamp).
+timestamp). The changes of one tick share its timestamp (see ``aiobt.observers.batch``), so
+they get consecutive microseconds from it.
 """
 
 from __future__ import annotations
 
 __all__ = ("ExtraCallback", "SqliteLogger")
 
-import queue
 import sqlite3
-import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Final
 
 from ..errors import LoggerError
+from ..observers._segments import CODES_PER_NODE, Batch, Pattern, running_changes
 from ..observers.batch import BatchLogger, Transition
 from ..status import NodeStatus
 from ..xml.writer import write_tree_to_xml
+from ._sqlite_writer import DURATION_SHIFT, UID_SHIFT, Row, Run, SqliteWriter
 
 if TYPE_CHECKING:
     from ..nodes.tree_node import TreeNode
@@ -46,10 +47,11 @@ if TYPE_CHECKING:
 
 #: ``extra(timestamp, node, prev_status, status) -> str``: the ``extra_data`` of a row.
 ExtraCallback = Callable[[float, "TreeNode", NodeStatus, NodeStatus], str]
-Row = tuple[int, int, int, int, int, str]
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
+_RUNNING: Final = int(RUNNING)
+_IDLE: Final = int(IDLE)
 
 _SCHEMA: Final = (
     "CREATE TABLE IF NOT EXISTS Transitions ("
@@ -68,19 +70,43 @@ _SCHEMA: Final = (
     "date       TEXT NOT NULL,"
     "xml_tree   TEXT NOT NULL);",
 )
-_INSERT: Final = "INSERT INTO Transitions VALUES (?, ?, ?, ?, ?, ?)"
-#: Batches (about ``BATCH_SIZE`` rows each) queued for the writer thread at most.
-_QUEUED_BATCHES: Final = 64
+#: Texts kept per pattern for the durations its RUNNING periods had (they repeat).
+_TEXTS_PER_PATTERN: Final = 16
 
 
-class _Flushed:
-    """Put in the queue by ``flush()``: set once the rows before it are committed."""
+class _Rows:
+    """What one pattern makes of rows: the packed values (see ``_sqlite_writer``) and the
+    changes that start or end a RUNNING period, whose durations depend on the times."""
 
-    def __init__(self) -> None:
-        self.done = threading.Event()
+    __slots__ = ("running", "text", "texts", "values")
+
+    def __init__(self, pattern: Pattern, table: Mapping[int, int], uids: list[int]) -> None:
+        self.values = list(map(table.__getitem__, pattern.codes))
+        self.text = ",".join(map(str, self.values))
+        #: ``(position, uid, ends a period, starts one)``.
+        self.running = [
+            (k, uids[code // CODES_PER_NODE], prev == _RUNNING, prev == _IDLE)
+            for k, code in running_changes(pattern)
+            for prev in ((code % CODES_PER_NODE) // 5,)
+        ]
+        #: durations of the ending changes -> the text with them.
+        self.texts: dict[tuple[int, ...], str] = {}
+
+    def text_with(self, durations: tuple[int, ...]) -> str:
+        text = self.texts.get(durations)
+        if text is None:
+            values = self.values.copy()
+            ends = [k for k, _, ends, _ in self.running if ends]
+            for k, duration in zip(ends, durations, strict=True):
+                values[k] += duration << DURATION_SHIFT
+            text = ",".join(map(str, values))
+            if len(self.texts) < _TEXTS_PER_PATTERN:
+                self.texts[durations] = text
+        return text
 
 
-_STOP: Final = object()
+def _value(node: TreeNode, prev: NodeStatus, status: NodeStatus) -> int:
+    return node.uid << UID_SHIFT | status
 
 
 class SqliteLogger(BatchLogger):
@@ -88,8 +114,8 @@ class SqliteLogger(BatchLogger):
 
     Rows are written by a thread of the logger, one transaction per batch; ``flush()``
     waits until every row so far is committed, ``close()`` until all are. When the tree
-    changes faster than SQLite can insert (about a microsecond per row), the tick waits for
-    the writer once 64 batches are queued, rather than queueing without limit.
+    changes faster than SQLite can insert (about 0.3 µs a row), the tick waits for the
+    writer once a million rows are queued, rather than queueing without limit.
 
     Args:
         tree: the tree to log.
@@ -126,14 +152,8 @@ class SqliteLogger(BatchLogger):
         self._last_timestamp = 0
         #: uid -> when its current RUNNING period started (µs).
         self._started: dict[int, int] = {}
-        # Bounded: a tree that changes faster than SQLite inserts (a wide tree ticked in a
-        # loop) waits for the writer instead of queueing without limit.
-        self._queue: queue.Queue[list[Row] | _Flushed | object] = queue.Queue(_QUEUED_BATCHES)
-        self._writer_error: BaseException | None = None
-        self._writer = threading.Thread(
-            target=self._write_rows, name=f"aiobt SqliteLogger {path.name}", daemon=True
-        )
-        self._writer.start()
+        self._uids: list[int] | None = None
+        self._writer = SqliteWriter(self._db, self.session_id, f"aiobt SqliteLogger {path.name}")
         super().__init__(tree, batched=extra_callback is None)
 
     def _prepare(self, tree: Tree, append: bool) -> int:
@@ -162,7 +182,47 @@ class SqliteLogger(BatchLogger):
         return int(session_id)
 
     # -- the tick side --------------------------------------------------------------------------
+    def _consume_batch(self, batch: Batch) -> None:
+        table = self._recorder.table(_value, _value)
+        uids = self._uids
+        if uids is None:
+            uids = self._uids = [node.uid for node in batch.nodes]
+
+        def rows_of(pattern: Pattern) -> _Rows:
+            return _Rows(pattern, table, uids)
+
+        last = self._last_timestamp
+        started = self._started
+        runs: list[tuple[int, list[str]]] = []
+        for pattern, time in batch.segments:
+            now = int(time * 1e6)
+            # The primary key: strictly increasing, the changes of a segment one µs apart.
+            first = now if now > last else last + 1
+            rows = pattern.derive(_Rows, rows_of)
+            text = rows.text
+            if rows.running:
+                durations: list[int] = []
+                for k, uid, ends, starts in rows.running:
+                    timestamp = first + k
+                    if ends:
+                        start = started.get(uid)
+                        durations.append(0 if start is None else timestamp - start)
+                    elif starts:
+                        started[uid] = timestamp
+                if any(durations):
+                    text = rows.text_with(tuple(durations))
+            if runs and first == last + 1:
+                runs[-1][1].append(text)
+            else:
+                runs.append((first, [text]))
+            last = first + len(pattern) - 1
+        self._last_timestamp = last
+        payload: list[Run] = [(first, f"[{','.join(texts)}]") for first, texts in runs]
+        self._writer.put_runs(payload, len(batch))
+
     def consume(self, transitions: Sequence[Transition]) -> None:
+        """Each transition as it comes (the unbatched logger; ``_consume_batch`` does the
+        same faster)."""
         rows: list[Row] = []
         append = rows.append
         last = self._last_timestamp
@@ -183,51 +243,26 @@ class SqliteLogger(BatchLogger):
             append((last, session, node.uid, duration, int(status), data))
         self._last_timestamp = last
         if rows:
-            self._queue.put(rows)
+            self._writer.put_rows(rows)
 
-    # -- the writer thread ----------------------------------------------------------------------
-    def _write_rows(self) -> None:
-        db = self._db
-        stop = False
-        while not stop:
-            items = [self._queue.get()]
-            # Everything queued meanwhile too: one transaction for all of it.
-            while not self._queue.empty() and len(items) < _QUEUED_BATCHES:
-                items.append(self._queue.get())
-            rows = [row for item in items if isinstance(item, list) for row in item]
-            if rows and self._writer_error is None:
-                try:
-                    db.execute("BEGIN")
-                    db.executemany(_INSERT, rows)
-                    db.execute("COMMIT")
-                except sqlite3.Error as exc:
-                    self._writer_error = exc
-            for item in items:
-                if isinstance(item, _Flushed):
-                    item.done.set()
-                elif item is _STOP:
-                    stop = True
-
+    # -- the output ---------------------------------------------------------------------------
     def _raise_writer_error(self) -> None:
-        error = self._writer_error
+        error = self._writer.error
         if error is not None:
-            self._writer_error = None
+            self._writer.error = None
             raise LoggerError(f"SqliteLogger: cannot write '{self.path}': {error}") from error
 
     def _flush_output(self) -> None:
-        marker = _Flushed()
-        self._queue.put(marker)
-        marker.done.wait()
+        self._writer.flush()
         self._raise_writer_error()
 
     def _close_output(self) -> None:
-        self._queue.put(_STOP)
-        self._writer.join()
+        self._writer.close()
         try:
-            if self._writer_error is None:
+            if self._writer.error is None:
                 self._db.execute("PRAGMA optimize;")
         except sqlite3.Error as exc:
-            self._writer_error = exc
+            self._writer.error = exc
         finally:
             self._db.close()
         self._raise_writer_error()

@@ -160,8 +160,8 @@ class Recorder:
         self._dispatch = _Dispatch(self)
         self.sink: Any = self._stamped
         self._observed = False
-        #: Per logger kind: tables indexed by code, built once (see ``table``).
-        self._tables: dict[object, list[Any]] = {}
+        #: Per logger kind: tables by code (see ``table``).
+        self._tables: dict[object, _Table] = {}
 
     # -- subscriptions ------------------------------------------------------------------------
     def add_callback(self, callback: StatusCallback) -> None:
@@ -286,17 +286,31 @@ class Recorder:
         return list(map(operator.add, bases, pairs))
 
     def table(self, key: object, entry: Callable[[TreeNode, NodeStatus, NodeStatus], Any]) -> Any:
-        """``entry(node, prev, status)`` for every code, as a list indexed by code, built once
-        per ``key`` (a logger kind): loggers map codes through it at C speed."""
+        """``entry(node, prev, status)`` by code, one table per ``key`` (a logger kind):
+        loggers map codes through its ``__getitem__`` at C speed. Entries are made when a
+        code is first looked up."""
         table = self._tables.get(key)
         if table is None:
-            table = self._tables[key] = [
-                entry(node, prev, status)
-                for node in self.nodes
-                for prev in _STATUSES
-                for status in _STATUSES
-            ]
+            table = self._tables[key] = _Table(self.nodes, entry)
         return table
+
+
+class _Table(dict[int, Any]):
+    """Code -> ``entry(node, prev, status)``, made on first lookup."""
+
+    def __init__(
+        self, nodes: list[TreeNode], entry: Callable[[TreeNode, NodeStatus, NodeStatus], Any]
+    ) -> None:
+        super().__init__()
+        self._nodes = nodes
+        self._entry = entry
+
+    def __missing__(self, code: int) -> Any:
+        index, rest = divmod(code, CODES_PER_NODE)
+        value = self[code] = self._entry(
+            self._nodes[index], _STATUSES[rest // 5], _STATUSES[rest % 5]
+        )
+        return value
 
 
 _RECORDERS: weakref.WeakValueDictionary[int, Recorder] = weakref.WeakValueDictionary()
