@@ -11,8 +11,11 @@ halt inside the tick can wait for a cleanup): the runner's cost per tick, spread
 nodes; the peers' column is their plain ``wide``.
 ``wide+log`` is ``wide`` observed: in aiobt a ``TreeObserver``, a ``FileLogger2`` and a
 ``SqliteLogger``; in BT.CPP its ``FileLogger`` (the only logger behaviortreepy has).
-``wide+all`` adds aiobt's ``JsonLinesLogger`` and ``ChromeTraceLogger``. Their cost is also
-given against aiobt's own ``wide`` row (the issue's limit: 1.3x).
+``wide+all`` adds aiobt's ``JsonLinesLogger`` and ``ChromeTraceLogger``; the rows after
+them attach one of aiobt's observers each. Every observed round ends with ``flush()`` of
+its loggers, timed: what a logger leaves to a thread (SqliteLogger's inserts) is paid
+inside the round, so a queue cannot hide it. Their cost is also given against the same
+engine's ``wide`` row (the issue's limit for aiobt: 1.3x).
 
 Prints microseconds per node-tick and the ratios. Run: ``python benchmarks/bench_tick.py``.
 """
@@ -30,6 +33,7 @@ import anyio
 
 import aiobt
 from aiobt.loggers import ChromeTraceLogger, FileLogger2, JsonLinesLogger, SqliteLogger
+from aiobt.observers import BatchLogger
 
 ROUNDS = 5  # best of ROUNDS; each round runs enough ticks to last about 0.2 s
 
@@ -56,11 +60,21 @@ TREES: dict[str, tuple[str, int]] = {
     "leaf": (_wrap(PLAIN_LEAF), 1),
     "wide+pre": (_xml_wide(PRE_LEAF), 1011),
     "wide/runner": (_xml_wide(PLAIN_LEAF), 1011),
-    "wide+log": (_xml_wide(PLAIN_LEAF), 1011),
-    "wide+all": (_xml_wide(PLAIN_LEAF), 1011),
 }
-#: The rows measured with observers attached, and the row they are compared with.
-OBSERVED = {"wide+log": "wide", "wide+all": "wide"}
+#: The observers of each observed row (its tree is ``wide``).
+OBSERVED: dict[str, tuple[str, ...]] = {
+    "wide+log": ("observer", "btlog", "sqlite"),
+    "wide+all": ("observer", "btlog", "sqlite", "jsonl", "chrome"),
+    "+observer": ("observer",),
+    "+btlog": ("btlog",),
+    "+sqlite": ("sqlite",),
+    "+jsonl": ("jsonl",),
+    "+chrome": ("chrome",),
+}
+#: The observed rows BT.CPP has (its FileLogger).
+BTCPP_OBSERVED = ("wide+log", "wide+all")
+for _shape in OBSERVED:
+    TREES[_shape] = TREES["wide"]
 
 
 def _best(run_ticks: Callable[[int], float], nodes: int) -> float:
@@ -78,16 +92,18 @@ class Leaf(aiobt.SyncActionNode):
         return aiobt.NodeStatus.SUCCESS
 
 
-def _attach(shape: str, tree: aiobt.Tree, folder: Path, stack: ExitStack) -> None:
-    """The observers of the ``wide+log`` and ``wide+all`` rows, closed by ``stack``."""
-    if shape not in OBSERVED:
-        return
-    stack.enter_context(aiobt.TreeObserver(tree))
-    stack.enter_context(FileLogger2(tree, folder / "run.btlog"))
-    stack.enter_context(SqliteLogger(tree, folder / "run.db3"))
-    if shape == "wide+all":
-        stack.enter_context(JsonLinesLogger(tree, folder / "run.jsonl"))
-        stack.enter_context(ChromeTraceLogger(tree, folder / "run.json"))
+_MAKERS: dict[str, Callable[[aiobt.Tree, Path], BatchLogger]] = {
+    "observer": lambda tree, folder: aiobt.TreeObserver(tree),
+    "btlog": lambda tree, folder: FileLogger2(tree, folder / "run.btlog"),
+    "sqlite": lambda tree, folder: SqliteLogger(tree, folder / "run.db3"),
+    "jsonl": lambda tree, folder: JsonLinesLogger(tree, folder / "run.jsonl"),
+    "chrome": lambda tree, folder: ChromeTraceLogger(tree, folder / "run.json"),
+}
+
+
+def _attach(shape: str, tree: aiobt.Tree, folder: Path, stack: ExitStack) -> list[BatchLogger]:
+    """The observers of an observed row, closed by ``stack``."""
+    return [stack.enter_context(_MAKERS[name](tree, folder)) for name in OBSERVED.get(shape, ())]
 
 
 def bench_aiobt(xml: str, nodes: int, shape: str = "") -> float:
@@ -101,7 +117,7 @@ def _bench_aiobt(xml: str, nodes: int, shape: str, folder: Path, stack: ExitStac
     tree = factory.create_tree_from_text(xml)
     tree._context.uses_runner = shape.endswith("/runner")
     tree.root_blackboard().set("n", 0)
-    _attach(shape, tree, folder, stack)
+    loggers = _attach(shape, tree, folder, stack)
 
     async def main() -> float:
         async with tree:
@@ -111,6 +127,8 @@ def _bench_aiobt(xml: str, nodes: int, shape: str, folder: Path, stack: ExitStac
                 start = time.perf_counter()
                 for _ in range(n):
                     await tick()
+                for logger in loggers:  # what they left to threads and buffers, too
+                    logger.flush()
                 return time.perf_counter() - start
 
             n = 1
@@ -165,22 +183,24 @@ def bench_btcpp(xml: str, nodes: int, shape: str = "") -> float | None:
     success = bt.NodeStatus.SUCCESS
     factory.register_simple_action("Leaf", lambda node: success)
     tree = factory.create_tree_from_text(xml)
-    if shape in OBSERVED:
+    if shape in BTCPP_OBSERVED:
         with tempfile.TemporaryDirectory() as folder:
             logger = bt.FileLogger(tree, str(Path(folder) / "run.btlog"))
             try:
-                return _bench_btcpp_tree(tree, nodes)
+                return _bench_btcpp_tree(tree, nodes, logger.flush)
             finally:
                 del logger
     return _bench_btcpp_tree(tree, nodes)
 
 
-def _bench_btcpp_tree(tree: Any, nodes: int) -> float:
+def _bench_btcpp_tree(tree: Any, nodes: int, flush: Callable[[], None] | None = None) -> float:
     def ticks(n: int) -> float:
         tick = tree.tick_exactly_once
         start = time.perf_counter()
         for _ in range(n):
             tick()
+        if flush is not None:
+            flush()  # BT.CPP 4.8.2's flush() flushes the file, not its writer's queue
         return time.perf_counter() - start
 
     return _best(ticks, nodes)
@@ -200,17 +220,26 @@ def main() -> None:
         f"{'tree':<10} {'aiobt':>8} {'py_trees':>8} {'BT.CPP':>8} {'/py_trees':>9} {'/BT.CPP':>7}"
     )
     ours_by_shape: dict[str, float] = {}
+    theirs_by_shape: dict[str, float | None] = {}
     for shape, (xml, nodes) in TREES.items():
         ours = ours_by_shape[shape] = bench_aiobt(xml, nodes, shape)
         pyt = None if "+" in shape else bench_py_trees(shape, nodes)
-        cpp = bench_btcpp(xml, nodes, shape)
+        observed_only_here = shape in OBSERVED and shape not in BTCPP_OBSERVED
+        cpp = theirs_by_shape[shape] = (
+            None if observed_only_here else bench_btcpp(xml, nodes, shape)
+        )
         print(
             f"{shape:<10} {_fmt(ours)} {_fmt(pyt)} {_fmt(cpp)} {_ratio(ours, pyt):>9} "
             f"{_ratio(ours, cpp):>7}"
         )
-    print("observers attached, against the same tree without them (aiobt):")
-    for shape, plain in OBSERVED.items():
-        print(f"{shape:<10} {ours_by_shape[shape] / ours_by_shape[plain]:6.2f}x {plain}")
+    print("observers attached, against the same tree without them:")
+    for shape, names in OBSERVED.items():
+        ratio = ours_by_shape[shape] / ours_by_shape["wide"]
+        print(f"{shape:<10} {ratio:6.2f}x  aiobt: {', '.join(names)}")
+    cpp_plain = theirs_by_shape["wide"]
+    cpp_logged = theirs_by_shape["wide+log"]
+    if cpp_plain is not None and cpp_logged is not None:
+        print(f"{'wide+log':<10} {cpp_logged / cpp_plain:6.2f}x  BT.CPP 4.8.2: FileLogger")
 
 
 if __name__ == "__main__":

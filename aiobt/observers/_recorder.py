@@ -91,7 +91,7 @@ class _Stamped:
 
 class _Dispatch:
     """The sink while per-change callbacks are subscribed: each is called on each change,
-    with that change's own time."""
+    as it happens."""
 
     __slots__ = ("_recorder", "pending")
 

@@ -24,6 +24,10 @@ class StatusChangeLogger:
 
     ``callback(timestamp, node, prev_status, status)`` is called synchronously on each actual
     change, including changes back to IDLE (``transition_to_idle``, True by default).
+    ``timestamp`` is in seconds, from the event loop's clock anchored to the wall clock
+    (virtual under ``aiobt.testing``): the time the tick started for every change of a tick,
+    the change's own time for a change outside ticks (a halt from ``halt_tree()``). Every
+    observer of the tree sees the same timestamp for a change.
     A node that returns SKIPPED is notified as ``IDLE -> SKIPPED -> IDLE``; this logger shows
     those two changes only with ``show_skipped = True`` (False by default: BT.CPP's loggers
     never see SKIPPED, and the conformance traces are BT.CPP's). ``enabled = False`` pauses

@@ -1,8 +1,10 @@
 """BatchLogger: observers that take a tree's status changes in batches, off the hot path.
 
 A tick of a wide tree makes thousands of status changes; calling every logger for each one
-would multiply the cost of the tick. Instead the tick records each change as one C-level
-list append (see ``_recorder``), and the changes are handed to each logger in order:
+would multiply the cost of the tick. Instead the tick records each change as three C-level
+list appends (see ``_recorder``), and the changes are handed to each logger in order, in
+batches whose repeated ticks are shared (``_segments``: what a logger derives from a tick is
+computed once, however often the tick repeats):
 
 * at the end of a tick, once ``BATCH_SIZE`` changes are waiting or ``FLUSH_INTERVAL``
   seconds have passed since the last hand-over;
@@ -54,8 +56,8 @@ class BatchLogger:
     Args:
         tree: the tree to observe.
         batched: take the changes in batches (the default). ``False`` calls ``consume`` with
-            each change as it happens, with its own timestamp (one call per change: use it
-            only when ``consume`` must see the tree at that very moment).
+            each change as it happens (one call per change: use it only when ``consume``
+            must see the tree at that very moment).
     """
 
     def __init__(self, tree: Tree, *, batched: bool = True) -> None:

@@ -22,7 +22,8 @@ class StatusChange(NamedTuple):
     """One status change of one node."""
 
     #: Seconds, from the event loop's clock anchored to the wall clock (virtual under
-    #: ``aiobt.testing``'s virtual time).
+    #: ``aiobt.testing``'s virtual time): the time its tick started (see
+    #: ``StatusChangeLogger``).
     timestamp: float
     node: TreeNode
     previous: NodeStatus

@@ -88,7 +88,8 @@ class NodeStatistics:
     success_count: int = 0
     failure_count: int = 0
     skip_count: int = 0
-    #: ``time.time()`` of the last change (0.0 before the first).
+    #: The timestamp of the last change (0.0 before the first): seconds, the time its tick
+    #: started (see ``aiobt.observers.batch``).
     last_timestamp: float = 0.0
 
 
