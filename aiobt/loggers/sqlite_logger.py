@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING, Final
 
 from ..errors import LoggerError
 from ..observers._segments import CODES_PER_NODE, Batch, Pattern, running_changes
-from ..observers.batch import BatchLogger, Transition
+from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..status import NodeStatus
 from ..xml.writer import write_tree_to_xml
 from ._sqlite_writer import DURATION_SHIFT, UID_SHIFT, Row, Run, SqliteWriter
@@ -72,6 +72,9 @@ _SCHEMA: Final = (
 )
 #: Texts kept per pattern for the durations its RUNNING periods had (they repeat).
 _TEXTS_PER_PATTERN: Final = 16
+#: Rows gathered before they go to the writer (or at the batch interval, flush or close):
+#: each statement the writer runs costs it a wait for the GIL, so few and large ones.
+_ROWS_PER_PUT: Final = 1 << 18
 
 
 class _Rows:
@@ -153,6 +156,10 @@ class SqliteLogger(BatchLogger):
         #: uid -> when its current RUNNING period started (µs).
         self._started: dict[int, int] = {}
         self._uids: list[int] | None = None
+        #: Runs of rows not given to the writer yet: ``(first timestamp, values' texts)``.
+        self._runs: list[tuple[int, list[str]]] = []
+        self._run_rows = 0
+        self._last_put = 0.0
         self._writer = SqliteWriter(self._db, self.session_id, f"aiobt SqliteLogger {path.name}")
         super().__init__(tree, batched=extra_callback is None)
 
@@ -193,7 +200,7 @@ class SqliteLogger(BatchLogger):
 
         last = self._last_timestamp
         started = self._started
-        runs: list[tuple[int, list[str]]] = []
+        runs = self._runs
         for pattern, time in batch.segments:
             now = int(time * 1e6)
             # The primary key: strictly increasing, the changes of a segment one µs apart.
@@ -217,8 +224,17 @@ class SqliteLogger(BatchLogger):
                 runs.append((first, [text]))
             last = first + len(pattern) - 1
         self._last_timestamp = last
-        payload: list[Run] = [(first, f"[{','.join(texts)}]") for first, texts in runs]
-        self._writer.put_runs(payload, len(batch))
+        self._run_rows += len(batch)
+        if self._run_rows >= _ROWS_PER_PUT or batch.last_time - self._last_put >= FLUSH_INTERVAL:
+            self._last_put = batch.last_time
+            self._put_runs()
+
+    def _put_runs(self) -> None:
+        if self._runs:
+            payload: list[Run] = [(first, f"[{','.join(texts)}]") for first, texts in self._runs]
+            self._writer.put_runs(payload, self._run_rows)
+            self._runs = []
+            self._run_rows = 0
 
     def consume(self, transitions: Sequence[Transition]) -> None:
         """Each transition as it comes (the unbatched logger; ``_consume_batch`` does the
@@ -253,10 +269,12 @@ class SqliteLogger(BatchLogger):
             raise LoggerError(f"SqliteLogger: cannot write '{self.path}': {error}") from error
 
     def _flush_output(self) -> None:
+        self._put_runs()
         self._writer.flush()
         self._raise_writer_error()
 
     def _close_output(self) -> None:
+        self._put_runs()
         self._writer.close()
         try:
             if self._writer.error is None:

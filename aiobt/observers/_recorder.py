@@ -52,8 +52,9 @@ if TYPE_CHECKING:
     from ..nodes.tree_node import TreeNode
     from ..tree import Tree
 
-#: Changes waiting before the end of a tick hands them to the loggers.
-BATCH_SIZE: Final = 1 << 18
+#: Changes waiting before the end of a tick hands them to the loggers: few enough that the
+#: list of records stays in the CPU's cache (a bigger one costs the tick more).
+BATCH_SIZE: Final = 1 << 13
 #: Seconds after which the end of a tick hands the waiting codes over anyway.
 FLUSH_INTERVAL: Final = 0.1
 

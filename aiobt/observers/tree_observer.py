@@ -41,6 +41,8 @@ SKIPPED = NodeStatus.SKIPPED
 _STATUSES: Final = tuple(NodeStatus)
 #: By ``code % 5`` (the new status): is it a completion (SUCCESS or FAILURE)?
 _COMPLETED: Final = [status in (SUCCESS, FAILURE) for status in _STATUSES]
+#: Distinct patterns pending at most before they are counted in.
+_PENDING_PATTERNS: Final = 256
 
 
 class _Summary:
@@ -113,18 +115,34 @@ class TreeObserver(BatchLogger):
         }
         #: The uid of each node index of the recorder's codes.
         self._uids: list[int] | None = None
+        #: Patterns delivered but not counted yet: how often, and the last time.
+        self._pending: dict[Pattern, tuple[int, float]] = {}
         super().__init__(tree)
 
     def _consume_batch(self, batch: Batch) -> None:
-        # Each distinct pattern once: how often it occurred and when it last did, in the
-        # order of their last occurrences (a dict re-inserted keeps that order).
-        occurrences: dict[Pattern, tuple[int, float]] = {}
+        # Only how often each distinct pattern occurred and when it last did, in the order of
+        # their last occurrences (a dict re-inserted keeps that order): the statistics are
+        # computed from that when read (``_apply``).
+        pending = self._pending
         for pattern, time in batch.segments:
-            seen = occurrences.pop(pattern, None)
-            occurrences[pattern] = (1 if seen is None else seen[0] + 1, time)
-        uids = self._uids_of(batch)
+            seen = pending.pop(pattern, None)
+            if seen is None:
+                pending[pattern] = (1, time)
+            else:
+                pending[pattern] = (seen[0] + 1, time)
+        if self._uids is None:
+            self._uids = [node.uid for node in batch.nodes]
+        if len(pending) > _PENDING_PATTERNS:
+            self._apply()
+
+    def _apply(self) -> None:
+        """Count the pending patterns in, each once (times how often it occurred)."""
+        pending = self._pending
+        uids = self._uids
+        if not pending or uids is None:
+            return
         statistics = self._statistics
-        for pattern, (occurred, time) in occurrences.items():
+        for pattern, (occurred, time) in pending.items():
             summary: _Summary = pattern.derive(_Summary, lambda p: _Summary(p, uids))
             for uid, status, count in summary.counts:
                 stats = statistics.get(uid)
@@ -146,12 +164,7 @@ class TreeObserver(BatchLogger):
                 stats.last_timestamp = time
                 if completion is not None:
                     stats.last_result = completion
-
-    def _uids_of(self, batch: Batch) -> list[int]:
-        uids = self._uids
-        if uids is None or len(uids) != len(batch.nodes):
-            uids = self._uids = [node.uid for node in batch.nodes]
-        return uids
+        pending.clear()
 
     def consume(self, transitions: Sequence[Transition]) -> None:
         statistics = self._statistics
@@ -180,6 +193,7 @@ class TreeObserver(BatchLogger):
             NodeLookupError: no node has that path or uid, or the path names several nodes.
         """
         self._drain()
+        self._apply()
         uid = node if isinstance(node, int) else self._uid_of(node)
         stats = self._statistics.get(uid)
         if stats is None:
@@ -201,6 +215,7 @@ class TreeObserver(BatchLogger):
     def statistics(self) -> Mapping[int, NodeStatistics]:
         """Every node's statistics, by uid (up to date when read)."""
         self._drain()
+        self._apply()
         return self._statistics
 
     @property
@@ -216,5 +231,6 @@ class TreeObserver(BatchLogger):
     def reset_statistics(self) -> None:
         """Start counting afresh: every node back to the initial statistics."""
         self._drain()
+        self._pending.clear()
         for uid in self._statistics:
             self._statistics[uid] = NodeStatistics()
