@@ -20,7 +20,7 @@ import pytest
 import aiobt
 from aiobt import BatchLogger, NodeStatus, StatusChangeLogger, TreeObserver
 from aiobt.loggers import ChromeTraceLogger, FileLogger2, JsonLinesLogger, SqliteLogger, read_btlog
-from aiobt.observers import _segments
+from aiobt.observers import _segments, tree_observer
 from aiobt.testing import wrap_main
 from aiobt.testing.pytest_plugin import virtual_anyio_backend
 
@@ -35,6 +35,7 @@ _LEAVES = (
     '<ScriptCondition code="n &lt; 4 || n &gt; 9"/>',
     '<AlwaysSuccess _skipIf="n == 2 || n == 7"/>',
     '<Sleep msec="{ms}" _skipIf="n &gt; 5 &amp;&amp; n &lt; 12"/>',
+    "<Work/>",
 )
 _CONTROLS = (
     "Sequence",
@@ -65,9 +66,17 @@ def _random_node(rng: random.Random, depth: int) -> str:
     return f"<{control}>{children}</{control}>"
 
 
+async def _work(node: aiobt.TreeNode) -> bool:
+    """A coroutine action (its tree ticks in the runner, where halts wait for cleanups)."""
+    await anyio.sleep(0.008)
+    return True
+
+
 def _random_tree(seed: int) -> aiobt.Tree:
     rng = random.Random(seed)
-    tree = aiobt.BehaviorTreeFactory().create_tree_from_text(
+    factory = aiobt.BehaviorTreeFactory()
+    factory.register_simple_action("Work", _work)
+    tree = factory.create_tree_from_text(
         wrap_main(f"<Sequence>{_random_node(rng, 4)}{_random_node(rng, 3)}</Sequence>")
     )
     tree.root_blackboard().set("n", 0)
@@ -163,8 +172,10 @@ async def test_batch_paths_write_what_transition_paths_write(seed: int, tmp_path
 async def test_batch_paths_when_patterns_are_forgotten(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """A pattern cache too small for a tick: it starts afresh again and again."""
+    """A pattern cache too small for a tick: it starts afresh again and again (and the
+    TreeObserver counts its pending patterns in as it goes)."""
     monkeypatch.setattr(_segments, "PATTERN_CODES", 8)
+    monkeypatch.setattr(tree_observer, "_PENDING_PATTERNS", 2)
     await _compare_paths(5, tmp_path)
 
 
