@@ -21,9 +21,9 @@ import json
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Final
+from typing import TYPE_CHECKING, Final
 
-from ..observers._segments import CODES_PER_NODE, Batch, Pattern
+from ..observers._segments import CODES_PER_NODE, Batch, Pattern, Periods
 from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..status import NodeStatus
 from ._files import open_text, writing
@@ -36,9 +36,10 @@ if TYPE_CHECKING:
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
 SKIPPED = NodeStatus.SKIPPED
+_RUNNING: Final = int(RUNNING)
 _STATUSES: Final = tuple(NodeStatus)
-#: The key of what a pattern's changes do to a trace (``ChromeTraceBuilder._actions_of``).
-_ACTIONS: Final = object()
+#: Where a segment's time goes in an event template (json.dumps never writes a raw NUL).
+_TIME: Final = "\x00"
 
 _PID: Final = 1
 _STATUS_NAMES: Final = tuple(status.name for status in NodeStatus)
@@ -117,8 +118,12 @@ class ChromeTraceBuilder:
 
     def slice(self, uid: int, start: int, end: int, status: NodeStatus) -> str:
         """The event of a RUNNING period of ``uid`` that ``status`` ended."""
+        return self.slice_text(uid, str(start), end - start, status)
+
+    def slice_text(self, uid: int, start: str, duration: int, status: NodeStatus) -> str:
+        """``slice`` with its start as text (a placeholder, in templates)."""
         return (
-            f'{{"ph":"X","ts":{start},"dur":{end - start},{self._text(uid).slice}'
+            f'{{"ph":"X","ts":{start},"dur":{duration},{self._text(uid).slice}'
             f'"{_STATUS_NAMES[status]}"}}}}'
         )
 
@@ -134,39 +139,24 @@ class ChromeTraceBuilder:
         texts: list[str] = []
         for pattern, timestamp in batch.segments:
             now = int((timestamp - origin) * 1e6)
-            head = f'{{"ts":{now},'
-            joiner = ",\n" + head
-            for action in pattern.derive(_ACTIONS, self._actions_of(batch)):
-                if type(action) is list:  # a run of instant events
-                    texts.append(head + joiner.join(action))
-                elif action[1] is RUNNING:
-                    started[action[0]] = now
-                else:
-                    uid, status = action
-                    texts.append(self.slice(uid, started.pop(uid, now), now, status))
+            events: _Events = pattern.derive(_Events, self._events_of(batch))
+            if events.chunks:
+                time = str(now)
+                for chunk in events.chunks:
+                    if isinstance(chunk, list):  # the segment's time between the pieces
+                        texts.append(time.join(chunk))
+                    else:  # a RUNNING period that started before this segment
+                        uid, status = chunk
+                        texts.append(self.slice(uid, started.pop(uid, now), now, status))
+            if events.opened:
+                started.update(dict.fromkeys(events.opened, now))
         return texts
 
-    def _actions_of(self, batch: Batch) -> Callable[[Pattern], list[Any]]:
-        def actions(pattern: Pattern) -> list[Any]:
-            """What each change does: start a slice ``(uid, RUNNING)``, end one
-            ``(uid, status)``, or add an instant event (runs of them: lists of their texts
-            after ``"ts":...,``); a change back to IDLE after no RUNNING does nothing."""
-            out: list[Any] = []
-            for code in pattern.codes:
-                index, rest = divmod(code, CODES_PER_NODE)
-                prev, status = _STATUSES[rest // 5], _STATUSES[rest % 5]
-                uid = batch.nodes[index].uid
-                if status is RUNNING or prev is RUNNING:
-                    out.append((uid, status))
-                elif status is not IDLE:
-                    text = f'{self.instant_head(uid, status)}"{_STATUS_NAMES[status]}"}}}}'
-                    if out and type(out[-1]) is list:
-                        out[-1].append(text)
-                    else:
-                        out.append([text])
-            return out
+    def _events_of(self, batch: Batch) -> Callable[[Pattern], _Events]:
+        def events(pattern: Pattern) -> _Events:
+            return _Events(self, pattern, batch)
 
-        return actions
+        return events
 
     def finish(self, time_us: int) -> list[str]:
         """Slices for the nodes still RUNNING at ``time_us`` (status ``RUNNING``)."""
@@ -176,6 +166,46 @@ class ChromeTraceBuilder:
         ]
         self._started.clear()
         return events
+
+
+class _Events:
+    """The events a pattern makes, whatever its time: runs of events whose only unknown is
+    the segment's time (a slice inside the pattern lasts 0 µs) as the pieces between its
+    occurrences, and ``(uid, status)`` for a slice that started before the pattern."""
+
+    __slots__ = ("chunks", "opened")
+
+    def __init__(self, builder: ChromeTraceBuilder, pattern: Pattern, batch: Batch) -> None:
+        periods = Periods(pattern, batch.uids, _starts_running, pops=True)
+        self.chunks: list[list[str] | tuple[int, NodeStatus]] = []
+        #: The uids of the slices still open at the end of the pattern.
+        self.opened = list(periods.opened)
+        outer = {k for k, _ in periods.outer}
+        run: list[str] = []  # events with _TIME where the segment's time goes
+        for k, code in enumerate(pattern.codes):
+            index, rest = divmod(code, CODES_PER_NODE)
+            prev, status = _STATUSES[rest // 5], _STATUSES[rest % 5]
+            uid = batch.uids[index]
+            if status is RUNNING or (status is IDLE and prev is not RUNNING):
+                continue
+            name = _STATUS_NAMES[status]
+            if prev is not RUNNING:
+                run.append(f'{{"ts":{_TIME},{builder.instant_head(uid, status)}"{name}"}}}}')
+            elif k not in outer:
+                run.append(builder.slice_text(uid, _TIME, 0, status))
+            else:
+                self._close(run)
+                self.chunks.append((uid, status))
+        self._close(run)
+
+    def _close(self, run: list[str]) -> None:
+        if run:
+            self.chunks.append(",\n".join(run).split(_TIME))
+            run.clear()
+
+
+def _starts_running(prev: int, status: int) -> bool:
+    return status == _RUNNING
 
 
 class _TraceFile:

@@ -26,7 +26,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Final, TextIO
 
-from ..observers._segments import CODES_PER_NODE, Batch, Pattern, running_changes
+from ..observers._segments import CODES_PER_NODE, Batch, Pattern, Periods
 from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..status import NodeStatus
 from ._files import open_text, writing
@@ -58,40 +58,43 @@ def _fragment(node: TreeNode, prev: NodeStatus, status: NodeStatus, duration: st
 
 
 class _Lines:
-    """A pattern's lines after their times, and the changes to or from RUNNING."""
+    """A pattern's lines after their times. A RUNNING period inside the pattern lasts 0 µs
+    (one time); the ones that cross its edges depend on the times, and on what came before."""
 
-    __slots__ = ("fragments", "nodes", "running", "variants")
+    __slots__ = ("codes", "fragments", "nodes", "opened", "outer", "variants")
 
-    def __init__(
-        self, pattern: Pattern, table: Mapping[int, str], nodes: Sequence[TreeNode]
-    ) -> None:
-        self.fragments = list(map(table.__getitem__, pattern.codes))
-        self.nodes = nodes
-        #: ``(position, code, uid, ends a period)``; the others start one.
-        self.running = [
-            (k, code, nodes[code // CODES_PER_NODE].uid, (code % CODES_PER_NODE) // 5 == _RUNNING)
-            for k, code in running_changes(pattern)
-        ]
-        #: The fragments with the durations of the ending changes (None: not known).
+    def __init__(self, pattern: Pattern, table: Mapping[int, str], batch: Batch) -> None:
+        self.nodes = batch.nodes
+        self.codes = pattern.codes
+        periods = Periods(pattern, batch.uids, _starts_running, pops=True)
+        fragments = self.fragments = list(map(table.__getitem__, pattern.codes))
+        for end in periods.inner:
+            fragments[end] = self._with_duration(end, 0)
+        self.outer = periods.outer
+        #: The uids of the starts still open at the end of the pattern.
+        self.opened = list(periods.opened)
+        #: The durations of the outer ends (None: start unknown) -> the fragments with them.
         self.variants: dict[tuple[int | None, ...], list[str]] = {}
+
+    def _with_duration(self, k: int, duration: int) -> str:
+        index, rest = divmod(self.codes[k], CODES_PER_NODE)
+        node, prev, status = self.nodes[index], _STATUSES[rest // 5], _STATUSES[rest % 5]
+        return _fragment(node, prev, status, f',"duration_us":{duration}')
 
     def with_durations(self, durations: tuple[int | None, ...]) -> list[str]:
         fragments = self.variants.get(durations)
         if fragments is None:
             fragments = self.fragments.copy()
-            ends = [(k, code) for k, code, _, ends in self.running if ends]
-            for (k, code), duration in zip(ends, durations, strict=True):
+            for (k, _), duration in zip(self.outer, durations, strict=True):
                 if duration is not None:
-                    index, rest = divmod(code, CODES_PER_NODE)
-                    fragments[k] = _fragment(
-                        self.nodes[index],
-                        _STATUSES[rest // 5],
-                        _STATUSES[rest % 5],
-                        f',"duration_us":{duration}',
-                    )
+                    fragments[k] = self._with_duration(k, duration)
             if len(self.variants) < 16:
                 self.variants[durations] = fragments
         return fragments
+
+
+def _starts_running(prev: int, status: int) -> bool:
+    return status == _RUNNING
 
 
 def _parents(tree: Tree) -> dict[int, int | None]:
@@ -165,7 +168,7 @@ class JsonLinesLogger(BatchLogger):
         table = self._recorder.table(_fragment, _fragment)
 
         def lines_of(pattern: Pattern) -> _Lines:
-            return _Lines(pattern, table, batch.nodes)
+            return _Lines(pattern, table, batch)
 
         started = self._started
         parts: list[str] = []
@@ -173,16 +176,15 @@ class JsonLinesLogger(BatchLogger):
             now = int(timestamp * 1e6)
             lines = pattern.derive(_Lines, lines_of)
             fragments = lines.fragments
-            if lines.running:
-                durations: list[int | None] = []
-                for _, _, uid, ends in lines.running:
-                    if ends:
-                        start = started.pop(uid, None)
-                        durations.append(None if start is None else now - start)
-                    else:
-                        started[uid] = now
+            if lines.outer:  # RUNNING periods that started before this segment
+                durations = [
+                    None if (start := started.pop(uid, None)) is None else now - start
+                    for _, uid in lines.outer
+                ]
                 if durations.count(None) != len(durations):
                     fragments = lines.with_durations(tuple(durations))
+            if lines.opened:
+                started.update(dict.fromkeys(lines.opened, now))
             prefix = f'{{"type":"transition","time_us":{now},'
             parts.append(prefix)
             parts.append(prefix.join(fragments))

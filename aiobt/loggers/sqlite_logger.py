@@ -35,7 +35,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Final
 
 from ..errors import LoggerError
-from ..observers._segments import CODES_PER_NODE, Batch, Pattern, running_changes
+from ..observers._segments import Batch, Pattern, Periods
 from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..status import NodeStatus
 from ..xml.writer import write_tree_to_xml
@@ -70,7 +70,7 @@ _SCHEMA: Final = (
     "date       TEXT NOT NULL,"
     "xml_tree   TEXT NOT NULL);",
 )
-#: Texts kept per pattern for the durations its RUNNING periods had (they repeat).
+#: Texts kept per pattern for the durations its outer RUNNING periods had (they repeat).
 _TEXTS_PER_PATTERN: Final = 16
 #: Rows gathered before they go to the writer (or at the batch interval, flush or close):
 #: each statement the writer runs costs it a wait for the GIL, so few and large ones.
@@ -78,34 +78,40 @@ _ROWS_PER_PUT: Final = 1 << 18
 
 
 class _Rows:
-    """What one pattern makes of rows: the packed values (see ``_sqlite_writer``) and the
-    changes that start or end a RUNNING period, whose durations depend on the times."""
+    """What one pattern makes of rows: the packed values (see ``_sqlite_writer``), with the
+    durations of the RUNNING periods inside the pattern (its rows are 1 µs apart); the
+    periods that cross its edges depend on the times, and on what came before."""
 
-    __slots__ = ("running", "text", "texts", "values")
+    __slots__ = ("opened", "outer", "text", "values", "variants")
 
-    def __init__(self, pattern: Pattern, table: Mapping[int, int], uids: list[int]) -> None:
-        self.values = list(map(table.__getitem__, pattern.codes))
-        self.text = ",".join(map(str, self.values))
-        #: ``(position, uid, ends a period, starts one)``.
-        self.running = [
-            (k, uids[code // CODES_PER_NODE], prev == _RUNNING, prev == _IDLE)
-            for k, code in running_changes(pattern)
-            for prev in ((code % CODES_PER_NODE) // 5,)
-        ]
-        #: durations of the ending changes -> the text with them.
-        self.texts: dict[tuple[int, ...], str] = {}
+    def __init__(self, pattern: Pattern, table: Mapping[int, int], uids: Sequence[int]) -> None:
+        values = list(map(table.__getitem__, pattern.codes))
+        periods = Periods(pattern, uids, _starts_from_idle, pops=False)
+        for end, start in periods.inner.items():
+            values[end] += (end - start) << DURATION_SHIFT
+        self.values = values
+        self.text = ",".join(map(str, values))
+        self.outer = periods.outer
+        #: ``(uids, positions)`` of the last start of each node that started.
+        self.opened = (list(periods.opened), list(periods.opened.values()))
+        #: durations of the outer ends -> the text with them.
+        self.variants: dict[tuple[int, ...], str] = {}
 
     def text_with(self, durations: tuple[int, ...]) -> str:
-        text = self.texts.get(durations)
+        text = self.variants.get(durations)
         if text is None:
             values = self.values.copy()
-            ends = [k for k, _, ends, _ in self.running if ends]
-            for k, duration in zip(ends, durations, strict=True):
+            for (k, _), duration in zip(self.outer, durations, strict=True):
                 values[k] += duration << DURATION_SHIFT
             text = ",".join(map(str, values))
-            if len(self.texts) < _TEXTS_PER_PATTERN:
-                self.texts[durations] = text
+            if len(self.variants) < _TEXTS_PER_PATTERN:
+                self.variants[durations] = text
         return text
+
+
+def _starts_from_idle(prev: int, status: int) -> bool:
+    """BT.CPP's rule: a RUNNING period starts with IDLE -> RUNNING."""
+    return prev == _IDLE and status == _RUNNING
 
 
 def _value(node: TreeNode, prev: NodeStatus, status: NodeStatus) -> int:
@@ -155,7 +161,6 @@ class SqliteLogger(BatchLogger):
         self._last_timestamp = 0
         #: uid -> when its current RUNNING period started (µs).
         self._started: dict[int, int] = {}
-        self._uids: list[int] | None = None
         #: Runs of rows not given to the writer yet: ``(first timestamp, values' texts)``.
         self._runs: list[tuple[int, list[str]]] = []
         self._run_rows = 0
@@ -191,9 +196,7 @@ class SqliteLogger(BatchLogger):
     # -- the tick side --------------------------------------------------------------------------
     def _consume_batch(self, batch: Batch) -> None:
         table = self._recorder.table(_value, _value)
-        uids = self._uids
-        if uids is None:
-            uids = self._uids = [node.uid for node in batch.nodes]
+        uids = batch.uids
 
         def rows_of(pattern: Pattern) -> _Rows:
             return _Rows(pattern, table, uids)
@@ -207,17 +210,16 @@ class SqliteLogger(BatchLogger):
             first = now if now > last else last + 1
             rows = pattern.derive(_Rows, rows_of)
             text = rows.text
-            if rows.running:
-                durations: list[int] = []
-                for k, uid, ends, starts in rows.running:
-                    timestamp = first + k
-                    if ends:
-                        start = started.get(uid)
-                        durations.append(0 if start is None else timestamp - start)
-                    elif starts:
-                        started[uid] = timestamp
+            if rows.outer:  # RUNNING periods that started before this segment
+                durations = [
+                    0 if (start := started.get(uid)) is None else first + k - start
+                    for k, uid in rows.outer
+                ]
                 if any(durations):
                     text = rows.text_with(tuple(durations))
+            uids_started, positions = rows.opened
+            if uids_started:
+                started.update(zip(uids_started, map(first.__add__, positions), strict=True))
             if runs and first == last + 1:
                 runs[-1][1].append(text)
             else:

@@ -139,6 +139,7 @@ class Recorder:
         self.context: TreeContext = tree._context
         #: Every node of the tree, by the index its codes carry.
         self.nodes: list[TreeNode] = [node for info in tree.subtrees for node in info.nodes]
+        self.uids = [node.uid for node in self.nodes]
         #: ``id(node)`` -> the code of its IDLE -> IDLE (``index * 25``).
         self._code_base = {id(node): i * CODES_PER_NODE for i, node in enumerate(self.nodes)}
         self._root = tree.root_node
@@ -268,7 +269,9 @@ class Recorder:
         records = self.records
         if not records:
             return
-        batch = Batch(self.nodes, self.patterns.segments(records, self.starts, self.times))
+        batch = Batch(
+            self.nodes, self.uids, self.patterns.segments(records, self.starts, self.times)
+        )
         # In place: the nodes' sink is this very list.
         records.clear()
         last_time = self.times[-1]

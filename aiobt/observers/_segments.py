@@ -12,7 +12,7 @@ deriving it costs, done with C-level ``map``s over per-code tables.
 
 from __future__ import annotations
 
-__all__ = ("CODES_PER_NODE", "Batch", "Pattern", "PatternCache", "running_changes")
+__all__ = ("CODES_PER_NODE", "Batch", "Pattern", "PatternCache", "Periods", "running_changes")
 
 from collections.abc import Callable, Sequence
 from itertools import compress
@@ -126,6 +126,55 @@ def _running_changes(pattern: Pattern) -> list[tuple[int, int]]:
     return [(k, codes[k]) for k in positions]
 
 
+class Periods:
+    """The RUNNING periods of a pattern, as a logger of their durations sees them.
+
+    A change from RUNNING ends a period; one that ``starts`` (by the logger's rule) starts
+    one. An end whose start is in the pattern, before it, is ``inner``: its duration is the
+    same at every occurrence (in positions, or 0 when the whole pattern has one time). An
+    end whose start came before the pattern is ``outer``: the logger looks its start up.
+    ``opened`` are what the logger must remember afterwards: the starts left open at the end
+    of the pattern (``pops``: an end forgets its start), or every node's last start.
+
+    Args:
+        pattern: the pattern.
+        uids: the uid of each node index.
+        starts: ``starts(prev, status)`` (as ints) for a change to RUNNING.
+        pops: whether an end forgets its start (JSON lines, Chrome) or not (SQLite, as
+            BT.CPP's).
+    """
+
+    __slots__ = ("inner", "opened", "outer")
+
+    def __init__(
+        self,
+        pattern: Pattern,
+        uids: Sequence[int],
+        starts: Callable[[int, int], bool],
+        *,
+        pops: bool,
+    ) -> None:
+        #: end position -> its start's position.
+        self.inner: dict[int, int] = {}
+        #: ``(end position, uid)``, in order.
+        self.outer: list[tuple[int, int]] = []
+        #: uid -> the position of its start.
+        self.opened: dict[int, int] = {}
+        opened = self.opened
+        for k, code in running_changes(pattern):
+            index, rest = divmod(code, CODES_PER_NODE)
+            prev, status = divmod(rest, 5)
+            uid = uids[index]
+            if prev == _RUNNING:
+                start = opened.pop(uid, None) if pops else opened.get(uid)
+                if start is None:
+                    self.outer.append((k, uid))
+                else:
+                    self.inner[k] = start
+            elif starts(prev, status):
+                opened[uid] = k
+
+
 #: By ``code % 25``: does the change involve RUNNING (prev or new status)?
 _RUNNING_FLAGS: Final = [
     prev == _RUNNING or status == _RUNNING for prev in range(5) for status in range(5)
@@ -141,12 +190,19 @@ def _without_idle(pattern: Pattern) -> Pattern:
 
 class Batch:
     """The changes handed to the batch loggers at once: ``(pattern, time)`` segments, in
-    order. ``nodes`` maps a code's node index (``code // 25``) to the node."""
+    order. ``nodes`` and ``uids`` map a code's node index (``code // 25``) to the node and
+    its uid."""
 
-    __slots__ = ("nodes", "segments")
+    __slots__ = ("nodes", "segments", "uids")
 
-    def __init__(self, nodes: Sequence[TreeNode], segments: list[tuple[Pattern, float]]) -> None:
+    def __init__(
+        self,
+        nodes: Sequence[TreeNode],
+        uids: Sequence[int],
+        segments: list[tuple[Pattern, float]],
+    ) -> None:
         self.nodes = nodes
+        self.uids = uids
         self.segments = segments
 
     def __len__(self) -> int:
@@ -162,7 +218,7 @@ class Batch:
         segments = [
             (pattern.derive(_without_idle, _without_idle), time) for pattern, time in self.segments
         ]
-        return Batch(self.nodes, [(p, t) for p, t in segments if p.codes])
+        return Batch(self.nodes, self.uids, [(p, t) for p, t in segments if p.codes])
 
     def transitions(self) -> list[tuple[float, TreeNode, NodeStatus, NodeStatus]]:
         """Every change as ``(timestamp, node, prev, status)``: the generic form."""

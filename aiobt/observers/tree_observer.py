@@ -114,7 +114,7 @@ class TreeObserver(BatchLogger):
             uid: NodeStatistics() for uid in self._uid_to_path
         }
         #: The uid of each node index of the recorder's codes.
-        self._uids: list[int] | None = None
+        self._uids: Sequence[int] | None = None
         #: Patterns delivered but not counted yet: how often, and the last time.
         self._pending: dict[Pattern, tuple[int, float]] = {}
         super().__init__(tree)
@@ -130,8 +130,7 @@ class TreeObserver(BatchLogger):
                 pending[pattern] = (1, time)
             else:
                 pending[pattern] = (seen[0] + 1, time)
-        if self._uids is None:
-            self._uids = [node.uid for node in batch.nodes]
+        self._uids = batch.uids
         if len(pending) > _PENDING_PATTERNS:
             self._apply()
 
