@@ -7,7 +7,7 @@ it in C while the thread holds no GIL, so the tick keeps running meanwhile. Each
 packs a row: ``uid << 3 | state``, plus ``duration << 19`` on the change that ends a
 RUNNING period; the run's first timestamp is a parameter, the others follow it by 1 µs.
 
-The queue is bounded in rows: a tree that changes faster than SQLite inserts (about 0.3 µs
+The queue is bounded in rows: a tree that changes faster than SQLite inserts (about 0.4 µs
 a row, whatever the thread) makes the tick wait for the writer rather than queue without
 limit.
 """
@@ -16,6 +16,7 @@ from __future__ import annotations
 
 __all__ = ("DURATION_SHIFT", "UID_SHIFT", "SqliteWriter")
 
+import contextlib
 import sqlite3
 import threading
 from collections import deque
@@ -33,8 +34,10 @@ _INSERT_RUN: Final = (
     f"(value >> {UID_SHIFT}) & 65535, value >> {DURATION_SHIFT}, value & 7, '' "
     "FROM json_each(?3)"
 )
-#: Rows queued (not yet committed) at most before ``put`` waits.
+#: Rows queued (not yet inserted) at most before ``put`` waits.
 QUEUED_ROWS: Final = 1 << 20
+#: Rows inserted at most before the writer commits them (it commits sooner when idle).
+COMMIT_ROWS: Final = 1 << 20
 
 
 class _Marker:
@@ -66,7 +69,7 @@ class SqliteWriter:
         self._session = session_id
         #: Work, flush markers, and None to stop.
         self._items: deque[_Work | _Marker | None] = deque()
-        self._queued = 0  # rows queued or being written
+        self._queued = 0  # rows queued or being inserted
         self._changed = threading.Condition()
         self.error: sqlite3.Error | None = None
         self._thread = threading.Thread(target=self._serve, name=name, daemon=True)
@@ -105,6 +108,10 @@ class SqliteWriter:
 
     # -- the thread -------------------------------------------------------------------------------
     def _serve(self) -> None:
+        """Insert what comes, in one transaction while work keeps coming: it is committed
+        when the thread has caught up, every ``COMMIT_ROWS`` rows, and before a flush or the
+        end is acknowledged (each commit costs the disk's syncs)."""
+        uncommitted = 0
         stop = False
         while not stop:
             with self._changed:
@@ -113,28 +120,48 @@ class SqliteWriter:
                 items = list(self._items)
                 self._items.clear()
             work = [item for item in items if isinstance(item, _Work)]
-            if work and self.error is None:
-                try:
-                    self._write(work)
-                except sqlite3.Error as exc:
-                    self.error = exc
+            for piece in work:
+                if self.error is None:
+                    uncommitted += self._insert(piece)
             with self._changed:
-                self._queued -= sum(item.count for item in work)
+                self._queued -= sum(piece.count for piece in work)
                 self._changed.notify_all()
+                caught_up = not self._items
+            marked = len(work) < len(items)  # a flush marker, or the end
+            if self._db.in_transaction and (caught_up or marked or uncommitted >= COMMIT_ROWS):
+                self._commit()
+                uncommitted = 0
             for item in items:
                 if isinstance(item, _Marker):
                     item.done.set()
                 elif item is None:
                     stop = True
 
-    def _write(self, work: list[_Work]) -> None:
-        """Everything queued meanwhile in one transaction."""
+    def _insert(self, work: _Work) -> int:
+        """Insert ``work`` in the open transaction (opened if need be); the rows inserted."""
         db = self._db
         session = self._session
-        db.execute("BEGIN")
-        for item in work:
-            for first, values in item.runs:
+        try:
+            if not db.in_transaction:
+                db.execute("BEGIN")
+            for first, values in work.runs:
                 db.execute(_INSERT_RUN, (first, session, values))
-            if item.rows:
-                db.executemany(_INSERT, item.rows)
-        db.execute("COMMIT")
+            if work.rows:
+                db.executemany(_INSERT, work.rows)
+        except sqlite3.Error as exc:
+            self.error = exc
+            self._rollback()
+            return 0
+        return work.count
+
+    def _commit(self) -> None:
+        try:
+            self._db.execute("COMMIT")
+        except sqlite3.Error as exc:
+            self.error = exc
+            self._rollback()
+
+    def _rollback(self) -> None:
+        if self._db.in_transaction:
+            with contextlib.suppress(sqlite3.Error):  # the error kept says what went wrong
+                self._db.execute("ROLLBACK")

@@ -73,8 +73,8 @@ _SCHEMA: Final = (
 #: Texts kept per pattern for the durations its outer RUNNING periods had (they repeat).
 _TEXTS_PER_PATTERN: Final = 16
 #: Rows gathered before they go to the writer (or at the batch interval, flush or close):
-#: each statement the writer runs costs it a wait for the GIL, so few and large ones.
-_ROWS_PER_PUT: Final = 1 << 18
+#: each statement the writer runs costs it a wait for the GIL, so not too small ones.
+_ROWS_PER_PUT: Final = 1 << 16
 
 
 class _Rows:

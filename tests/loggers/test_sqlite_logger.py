@@ -140,3 +140,24 @@ def test_extension_must_be_db3_or_btdb(tmp_path: Path) -> None:
     assert str(error.value) == (
         f"SqliteLogger: cannot use '{tmp_path / 'no' / 'run.db3'}': unable to open database file"
     )
+
+
+async def test_a_failing_insert_is_reported_once_and_the_tick_goes_on(tmp_path: Path) -> None:
+    path = tmp_path / "run.db3"
+    tree = aiobt.BehaviorTreeFactory().create_tree_from_text(
+        wrap_main("<Sequence><AlwaysSuccess/><AlwaysSuccess/></Sequence>")
+    )
+    logger = SqliteLogger(tree, path)
+    await tree.tick_while_running()
+    logger.execute(
+        "CREATE TRIGGER refuse BEFORE INSERT ON Transitions "
+        "BEGIN SELECT RAISE(ABORT, 'no more rows'); END"
+    )
+    assert await tree.tick_while_running() is NodeStatus.SUCCESS  # the tick does not fail
+    with pytest.raises(LoggerError) as error:
+        logger.flush()
+    assert str(error.value) == f"SqliteLogger: cannot write '{path}': no more rows"
+    logger.execute("DROP TRIGGER refuse")
+    await tree.tick_while_running()
+    logger.close()  # the error was reported: the rows after it are written again
+    assert _query(path, "SELECT COUNT(*) FROM Transitions") == [(2 * 7,)]
