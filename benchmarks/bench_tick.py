@@ -14,8 +14,10 @@ nodes; the peers' column is their plain ``wide``.
 ``wide+all`` adds aiobt's ``JsonLinesLogger`` and ``ChromeTraceLogger``; the rows after
 them attach one of aiobt's observers each. Every observed round ends with ``flush()`` of
 its loggers, timed: what a logger leaves to a thread (SqliteLogger's inserts) is paid
-inside the round, so a queue cannot hide it. Their cost is also given against the same
-engine's ``wide`` row (the issue's limit for aiobt: 1.3x).
+inside the round, so a queue cannot hide it. The observed trees and a plain ``wide`` one
+are ticked in turn, round after round, and their cost is given against that plain tree
+(the issue's limit for aiobt: 1.3x): on a shared machine, the rows measured one after the
+other drift more than the costs measured here.
 
 Prints microseconds per node-tick and the ratios. Run: ``python benchmarks/bench_tick.py``.
 """
@@ -25,7 +27,7 @@ from __future__ import annotations
 import tempfile
 import time
 from collections.abc import Callable
-from contextlib import ExitStack
+from contextlib import AsyncExitStack, ExitStack
 from pathlib import Path
 from typing import Any
 
@@ -36,6 +38,8 @@ from aiobt.loggers import ChromeTraceLogger, FileLogger2, JsonLinesLogger, Sqlit
 from aiobt.observers import BatchLogger
 
 ROUNDS = 5  # best of ROUNDS; each round runs enough ticks to last about 0.2 s
+#: The observed rows: best of OBSERVED_ROUNDS rounds, each the plain tree's 0.15 s of ticks.
+OBSERVED_ROUNDS = 6
 
 
 def _xml_wide(leaf: str) -> str:
@@ -73,8 +77,6 @@ OBSERVED: dict[str, tuple[str, ...]] = {
 }
 #: The observed rows BT.CPP has (its FileLogger).
 BTCPP_OBSERVED = ("wide+log", "wide+all")
-for _shape in OBSERVED:
-    TREES[_shape] = TREES["wide"]
 
 
 def _best(run_ticks: Callable[[int], float], nodes: int) -> float:
@@ -106,39 +108,69 @@ def _attach(shape: str, tree: aiobt.Tree, folder: Path, stack: ExitStack) -> lis
     return [stack.enter_context(_MAKERS[name](tree, folder)) for name in OBSERVED.get(shape, ())]
 
 
-def bench_aiobt(xml: str, nodes: int, shape: str = "") -> float:
-    with tempfile.TemporaryDirectory() as folder, ExitStack() as stack:
-        return _bench_aiobt(xml, nodes, shape, Path(folder), stack)
-
-
-def _bench_aiobt(xml: str, nodes: int, shape: str, folder: Path, stack: ExitStack) -> float:
+def _tree(xml: str, shape: str) -> aiobt.Tree:
     factory = aiobt.BehaviorTreeFactory()
     factory.register_node_type("Leaf", Leaf)
     tree = factory.create_tree_from_text(xml)
     tree._context.uses_runner = shape.endswith("/runner")
     tree.root_blackboard().set("n", 0)
-    loggers = _attach(shape, tree, folder, stack)
+    return tree
+
+
+async def _ticks(tree: aiobt.Tree, loggers: list[BatchLogger], n: int) -> float:
+    """Seconds ``n`` ticks take, with the loggers' flush() at the end."""
+    tick = tree.tick_exactly_once
+    start = time.perf_counter()
+    for _ in range(n):
+        await tick()
+    for logger in loggers:  # what they left to threads and buffers, too
+        logger.flush()
+    return time.perf_counter() - start
+
+
+async def _calibrate(tree: aiobt.Tree, seconds: float) -> int:
+    """How many ticks of ``tree`` last about ``seconds``."""
+    n = 1
+    while (await _ticks(tree, [], n)) < 0.05:
+        n *= 2
+    return max(1, int(n * seconds / max(await _ticks(tree, [], n), 1e-9)))
+
+
+def bench_aiobt(xml: str, nodes: int, shape: str = "") -> float:
+    tree = _tree(xml, shape)
 
     async def main() -> float:
         async with tree:
-
-            async def ticks(n: int) -> float:
-                tick = tree.tick_exactly_once
-                start = time.perf_counter()
-                for _ in range(n):
-                    await tick()
-                for logger in loggers:  # what they left to threads and buffers, too
-                    logger.flush()
-                return time.perf_counter() - start
-
-            n = 1
-            while (await ticks(n)) < 0.05:
-                n *= 2
-            n = max(1, int(n * 0.2 / max(await ticks(n), 1e-9)))
-            best = min([await ticks(n) for _ in range(ROUNDS)])
+            n = await _calibrate(tree, 0.2)
+            best = min([await _ticks(tree, [], n) for _ in range(ROUNDS)])
             return best / n / nodes * 1e6
 
     return anyio.run(main)
+
+
+def bench_observed_aiobt() -> dict[str, float]:
+    """µs per node-tick of ``wide`` and of each observed row, ticked in turn."""
+    xml, nodes = TREES["wide"]
+    with tempfile.TemporaryDirectory() as folder, ExitStack() as stack:
+        runs: list[tuple[str, aiobt.Tree, list[BatchLogger]]] = []
+        for shape in ("wide", *OBSERVED):
+            tree = _tree(xml, shape)
+            place = Path(folder) / shape.replace("+", "_")
+            place.mkdir()
+            runs.append((shape, tree, _attach(shape, tree, place, stack)))
+
+        async def main() -> dict[str, float]:
+            async with AsyncExitStack() as scopes:
+                for _, tree, _ in runs:
+                    await scopes.enter_async_context(tree)
+                n = await _calibrate(runs[0][1], 0.15)
+                best = dict.fromkeys((shape for shape, _, _ in runs), float("inf"))
+                for _ in range(OBSERVED_ROUNDS):
+                    for shape, tree, loggers in runs:
+                        best[shape] = min(best[shape], await _ticks(tree, loggers, n))
+                return {shape: seconds / n / nodes * 1e6 for shape, seconds in best.items()}
+
+        return anyio.run(main)
 
 
 # -- py_trees -----------------------------------------------------------------------------------
@@ -174,26 +206,16 @@ def bench_py_trees(shape: str, nodes: int) -> float | None:
 
 
 # -- BT.CPP -------------------------------------------------------------------------------------
-def bench_btcpp(xml: str, nodes: int, shape: str = "") -> float | None:
-    try:
-        import behaviortreepy as bt
-    except ImportError:
-        return None
+def _btcpp_tree(xml: str) -> Any:
+    import behaviortreepy as bt
+
     factory = bt.BehaviorTreeFactory()
     success = bt.NodeStatus.SUCCESS
     factory.register_simple_action("Leaf", lambda node: success)
-    tree = factory.create_tree_from_text(xml)
-    if shape in BTCPP_OBSERVED:
-        with tempfile.TemporaryDirectory() as folder:
-            logger = bt.FileLogger(tree, str(Path(folder) / "run.btlog"))
-            try:
-                return _bench_btcpp_tree(tree, nodes, logger.flush)
-            finally:
-                del logger
-    return _bench_btcpp_tree(tree, nodes)
+    return factory.create_tree_from_text(xml)
 
 
-def _bench_btcpp_tree(tree: Any, nodes: int, flush: Callable[[], None] | None = None) -> float:
+def _btcpp_ticks(tree: Any, flush: Callable[[], None] | None = None) -> Callable[[int], float]:
     def ticks(n: int) -> float:
         tick = tree.tick_exactly_once
         start = time.perf_counter()
@@ -203,7 +225,40 @@ def _bench_btcpp_tree(tree: Any, nodes: int, flush: Callable[[], None] | None = 
             flush()  # BT.CPP 4.8.2's flush() flushes the file, not its writer's queue
         return time.perf_counter() - start
 
-    return _best(ticks, nodes)
+    return ticks
+
+
+def bench_btcpp(xml: str, nodes: int) -> float | None:
+    try:
+        tree = _btcpp_tree(xml)
+    except ImportError:
+        return None
+    return _best(_btcpp_ticks(tree), nodes)
+
+
+def bench_observed_btcpp() -> tuple[float, float] | None:
+    """µs per node-tick of BT.CPP's ``wide``, without and with its FileLogger, in turn."""
+    try:
+        import behaviortreepy as bt
+    except ImportError:
+        return None
+    xml, nodes = TREES["wide"]
+    plain, logged = _btcpp_tree(xml), _btcpp_tree(xml)
+    with tempfile.TemporaryDirectory() as folder:
+        logger = bt.FileLogger(logged, str(Path(folder) / "run.btlog"))
+        try:
+            runs = [_btcpp_ticks(plain), _btcpp_ticks(logged, logger.flush)]
+            n = 1
+            while runs[0](n) < 0.05:
+                n *= 2
+            n = max(1, int(n * 0.15 / max(runs[0](n), 1e-9)))
+            best = [float("inf"), float("inf")]
+            for _ in range(OBSERVED_ROUNDS):
+                for i, ticks in enumerate(runs):
+                    best[i] = min(best[i], ticks(n))
+        finally:
+            del logger
+    return best[0] / n / nodes * 1e6, best[1] / n / nodes * 1e6
 
 
 def _fmt(value: float | None) -> str:
@@ -219,27 +274,29 @@ def main() -> None:
     print(
         f"{'tree':<10} {'aiobt':>8} {'py_trees':>8} {'BT.CPP':>8} {'/py_trees':>9} {'/BT.CPP':>7}"
     )
-    ours_by_shape: dict[str, float] = {}
-    theirs_by_shape: dict[str, float | None] = {}
-    for shape, (xml, nodes) in TREES.items():
-        ours = ours_by_shape[shape] = bench_aiobt(xml, nodes, shape)
-        pyt = None if "+" in shape else bench_py_trees(shape, nodes)
-        observed_only_here = shape in OBSERVED and shape not in BTCPP_OBSERVED
-        cpp = theirs_by_shape[shape] = (
-            None if observed_only_here else bench_btcpp(xml, nodes, shape)
-        )
+
+    def row(shape: str, ours: float, pyt: float | None, cpp: float | None) -> None:
         print(
             f"{shape:<10} {_fmt(ours)} {_fmt(pyt)} {_fmt(cpp)} {_ratio(ours, pyt):>9} "
             f"{_ratio(ours, cpp):>7}"
         )
-    print("observers attached, against the same tree without them:")
+
+    for shape, (xml, nodes) in TREES.items():
+        row(
+            shape,
+            bench_aiobt(xml, nodes, shape),
+            None if "+" in shape else bench_py_trees(shape, nodes),
+            bench_btcpp(xml, nodes),
+        )
+    ours = bench_observed_aiobt()
+    theirs = bench_observed_btcpp()
+    for shape in OBSERVED:
+        row(shape, ours[shape], None, theirs[1] if theirs and shape in BTCPP_OBSERVED else None)
+    print("observers attached, against a plain wide tree ticked in turn with them:")
     for shape, names in OBSERVED.items():
-        ratio = ours_by_shape[shape] / ours_by_shape["wide"]
-        print(f"{shape:<10} {ratio:6.2f}x  aiobt: {', '.join(names)}")
-    cpp_plain = theirs_by_shape["wide"]
-    cpp_logged = theirs_by_shape["wide+log"]
-    if cpp_plain is not None and cpp_logged is not None:
-        print(f"{'wide+log':<10} {cpp_logged / cpp_plain:6.2f}x  BT.CPP 4.8.2: FileLogger")
+        print(f"{shape:<10} {ours[shape] / ours['wide']:6.2f}x  aiobt: {', '.join(names)}")
+    if theirs is not None:
+        print(f"{'wide+log':<10} {theirs[1] / theirs[0]:6.2f}x  BT.CPP 4.8.2: FileLogger")
 
 
 if __name__ == "__main__":
