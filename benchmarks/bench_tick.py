@@ -292,7 +292,10 @@ def main() -> None:
     theirs = bench_observed_btcpp()
     for shape in OBSERVED:
         row(shape, ours[shape], None, theirs[1] if theirs and shape in BTCPP_OBSERVED else None)
-    print("observers attached, against a plain wide tree ticked in turn with them:")
+    print(
+        f"observers attached, against a plain wide tree ticked in turn with them "
+        f"({ours['wide']:.3f} µs per node-tick):"
+    )
     for shape, names in OBSERVED.items():
         print(f"{shape:<10} {ours[shape] / ours['wide']:6.2f}x  aiobt: {', '.join(names)}")
     if theirs is not None:
