@@ -19,10 +19,11 @@ __all__ = ("ChromeTraceBuilder", "ChromeTraceLogger", "write_chrome_trace_from_b
 
 import json
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Final
 
+from ..observers._segments import CODES_PER_NODE, Batch, Pattern, Periods
 from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..status import NodeStatus
 from ._files import open_text, writing
@@ -35,6 +36,10 @@ if TYPE_CHECKING:
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
 SKIPPED = NodeStatus.SKIPPED
+_RUNNING: Final = int(RUNNING)
+_STATUSES: Final = tuple(NodeStatus)
+#: Where a segment's time goes in an event template (json.dumps never writes a raw NUL).
+_TIME: Final = "\x00"
 
 _PID: Final = 1
 _STATUS_NAMES: Final = tuple(status.name for status in NodeStatus)
@@ -91,25 +96,67 @@ class ChromeTraceBuilder:
             text = self._texts[uid] = _NodeText(LoggedNode(uid, f"uid {uid}", f"uid {uid}", "", ""))
         return text
 
-    def add(self, time_us: int, uid: int, status: NodeStatus) -> str | None:
-        """The event one change makes (``time_us`` since the trace's start), if any."""
-        prev = self._status.get(uid, IDLE)
+    def add(
+        self, time_us: int, uid: int, status: NodeStatus, prev: NodeStatus | None = None
+    ) -> str | None:
+        """The event one change makes (``time_us`` since the trace's start), if any.
+
+        ``prev`` is the status before the change; by default, the one of the last change of
+        that node given here (a ``.btlog`` has no previous status).
+        """
+        if prev is None:
+            prev = self._status.get(uid, IDLE)
         self._status[uid] = status
         if status is RUNNING:
             self._started[uid] = time_us
             return None
         if prev is RUNNING:
-            start = self._started.pop(uid, time_us)
-            slice_ = self._text(uid).slice
-            return (
-                f'{{"ph":"X","ts":{start},"dur":{time_us - start},{slice_}'
-                f'"{_STATUS_NAMES[status]}"}}}}'
-            )
+            return self.slice(uid, self._started.pop(uid, time_us), time_us, status)
         if status is IDLE:
             return None
+        return f'{{"ts":{time_us},{self.instant_head(uid, status)}"{_STATUS_NAMES[status]}"}}}}'
+
+    def slice(self, uid: int, start: int, end: int, status: NodeStatus) -> str:
+        """The event of a RUNNING period of ``uid`` that ``status`` ended."""
+        return self.slice_text(uid, str(start), end - start, status)
+
+    def slice_text(self, uid: int, start: str, duration: int, status: NodeStatus) -> str:
+        """``slice`` with its start as text (a placeholder, in templates)."""
+        return (
+            f'{{"ph":"X","ts":{start},"dur":{duration},{self._text(uid).slice}'
+            f'"{_STATUS_NAMES[status]}"}}}}'
+        )
+
+    def instant_head(self, uid: int, status: NodeStatus) -> str:
+        """An instant event after its ``"ts":...,`` (its status last)."""
         text = self._text(uid)
-        head = text.skipped if status is SKIPPED else text.instant
-        return f'{{"ts":{time_us},{head}"{_STATUS_NAMES[status]}"}}}}'
+        return text.skipped if status is SKIPPED else text.instant
+
+    def add_batch(self, batch: Batch, origin: float) -> list[str]:
+        """The events of a batch of changes (times in seconds, ``origin`` the trace's start)
+        as texts of events joined by ``,\n``."""
+        started = self._started
+        texts: list[str] = []
+        for pattern, timestamp in batch.segments:
+            now = int((timestamp - origin) * 1e6)
+            events: _Events = pattern.derive(_Events, self._events_of(batch))
+            if events.chunks:
+                time = str(now)
+                for chunk in events.chunks:
+                    if isinstance(chunk, list):  # the segment's time between the pieces
+                        texts.append(time.join(chunk))
+                    else:  # a RUNNING period that started before this segment
+                        uid, status = chunk
+                        texts.append(self.slice(uid, started.pop(uid, now), now, status))
+            if events.opened:
+                started.update(dict.fromkeys(events.opened, now))
+        return texts
+
+    def _events_of(self, batch: Batch) -> Callable[[Pattern], _Events]:
+        def events(pattern: Pattern) -> _Events:
+            return _Events(self, pattern, batch)
+
+        return events
 
     def finish(self, time_us: int) -> list[str]:
         """Slices for the nodes still RUNNING at ``time_us`` (status ``RUNNING``)."""
@@ -119,6 +166,46 @@ class ChromeTraceBuilder:
         ]
         self._started.clear()
         return events
+
+
+class _Events:
+    """The events a pattern makes, whatever its time: runs of events whose only unknown is
+    the segment's time (a slice inside the pattern lasts 0 µs) as the pieces between its
+    occurrences, and ``(uid, status)`` for a slice that started before the pattern."""
+
+    __slots__ = ("chunks", "opened")
+
+    def __init__(self, builder: ChromeTraceBuilder, pattern: Pattern, batch: Batch) -> None:
+        periods = Periods(pattern, batch.uids, _starts_running, pops=True)
+        self.chunks: list[list[str] | tuple[int, NodeStatus]] = []
+        #: The uids of the slices still open at the end of the pattern.
+        self.opened = list(periods.opened)
+        outer = {k for k, _ in periods.outer}
+        run: list[str] = []  # events with _TIME where the segment's time goes
+        for k, code in enumerate(pattern.codes):
+            index, rest = divmod(code, CODES_PER_NODE)
+            prev, status = _STATUSES[rest // 5], _STATUSES[rest % 5]
+            uid = batch.uids[index]
+            if status is RUNNING or (status is IDLE and prev is not RUNNING):
+                continue
+            name = _STATUS_NAMES[status]
+            if prev is not RUNNING:
+                run.append(f'{{"ts":{_TIME},{builder.instant_head(uid, status)}"{name}"}}}}')
+            elif k not in outer:
+                run.append(builder.slice_text(uid, _TIME, 0, status))
+            else:
+                self._close(run)
+                self.chunks.append((uid, status))
+        self._close(run)
+
+    def _close(self, run: list[str]) -> None:
+        if run:
+            self.chunks.append(",\n".join(run).split(_TIME))
+            run.clear()
+
+
+def _starts_running(prev: int, status: int) -> bool:
+    return status == _RUNNING
 
 
 class _TraceFile:
@@ -171,17 +258,26 @@ class ChromeTraceLogger(BatchLogger):
         self._file.events(self._builder.metadata())
         super().__init__(tree)
 
+    def _consume_batch(self, batch: Batch) -> None:
+        self._file.events(self._builder.add_batch(batch, self.start_us / 1e6))
+        self._flush_every_interval(batch.last_time)
+
     def consume(self, transitions: Sequence[Transition]) -> None:
+        """Each transition as it comes (``_consume_batch`` does the same faster)."""
         add = self._builder.add
         origin = self.start_us / 1e6
         events = [
             event
-            for timestamp, node, _prev, status in transitions
-            if (event := add(int((timestamp - origin) * 1e6), node.uid, status)) is not None
+            for timestamp, node, prev, status in transitions
+            if (event := add(int((timestamp - origin) * 1e6), node.uid, status, prev)) is not None
         ]
         self._file.events(events)
-        if transitions and transitions[-1][0] - self._last_flush >= FLUSH_INTERVAL:
-            self._last_flush = transitions[-1][0]
+        if transitions:
+            self._flush_every_interval(transitions[-1][0])
+
+    def _flush_every_interval(self, last_time: float) -> None:
+        if last_time - self._last_flush >= FLUSH_INTERVAL:
+            self._last_flush = last_time
             self._file.flush()
 
     def _flush_output(self) -> None:

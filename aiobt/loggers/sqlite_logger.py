@@ -21,24 +21,25 @@ Differs from BT.CPP: every row is kept when the logger is closed (BT.CPP's write
 drops the rows still queued), rows are inserted in one transaction per batch (BT.CPP: one
 autocommitted INSERT per row), a skipped node is logged (SKIPPED then IDLE), and the
 duration of a RUNNING period whose start the logger did not see is 0 (BT.CPP: the absolute
-timestamp).
+timestamp). The changes of one tick share its timestamp (see ``aiobt.observers.batch``), so
+they get consecutive microseconds from it.
 """
 
 from __future__ import annotations
 
 __all__ = ("ExtraCallback", "SqliteLogger")
 
-import queue
 import sqlite3
-import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Final
 
 from ..errors import LoggerError
-from ..observers.batch import BatchLogger, Transition
+from ..observers._segments import Batch, Pattern, Periods
+from ..observers.batch import FLUSH_INTERVAL, BatchLogger, Transition
 from ..status import NodeStatus
 from ..xml.writer import write_tree_to_xml
+from ._sqlite_writer import DURATION_SHIFT, UID_SHIFT, Row, Run, SqliteWriter
 
 if TYPE_CHECKING:
     from ..nodes.tree_node import TreeNode
@@ -46,10 +47,11 @@ if TYPE_CHECKING:
 
 #: ``extra(timestamp, node, prev_status, status) -> str``: the ``extra_data`` of a row.
 ExtraCallback = Callable[[float, "TreeNode", NodeStatus, NodeStatus], str]
-Row = tuple[int, int, int, int, int, str]
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
+_RUNNING: Final = int(RUNNING)
+_IDLE: Final = int(IDLE)
 
 _SCHEMA: Final = (
     "CREATE TABLE IF NOT EXISTS Transitions ("
@@ -68,19 +70,52 @@ _SCHEMA: Final = (
     "date       TEXT NOT NULL,"
     "xml_tree   TEXT NOT NULL);",
 )
-_INSERT: Final = "INSERT INTO Transitions VALUES (?, ?, ?, ?, ?, ?)"
-#: Batches (about ``BATCH_SIZE`` rows each) queued for the writer thread at most.
-_QUEUED_BATCHES: Final = 64
+#: Texts kept per pattern for the durations its outer RUNNING periods had (they repeat).
+_TEXTS_PER_PATTERN: Final = 16
+#: Rows gathered before they go to the writer (or at the batch interval, flush or close):
+#: each statement the writer runs costs it a wait for the GIL, so not too small ones.
+_ROWS_PER_PUT: Final = 1 << 16
 
 
-class _Flushed:
-    """Put in the queue by ``flush()``: set once the rows before it are committed."""
+class _Rows:
+    """What one pattern makes of rows: the packed values (see ``_sqlite_writer``), with the
+    durations of the RUNNING periods inside the pattern (its rows are 1 µs apart); the
+    periods that cross its edges depend on the times, and on what came before."""
 
-    def __init__(self) -> None:
-        self.done = threading.Event()
+    __slots__ = ("opened", "outer", "text", "values", "variants")
+
+    def __init__(self, pattern: Pattern, table: Mapping[int, int], uids: Sequence[int]) -> None:
+        values = list(map(table.__getitem__, pattern.codes))
+        periods = Periods(pattern, uids, _starts_from_idle, pops=False)
+        for end, start in periods.inner.items():
+            values[end] += (end - start) << DURATION_SHIFT
+        self.values = values
+        self.text = ",".join(map(str, values))
+        self.outer = periods.outer
+        #: ``(uids, positions)`` of the last start of each node that started.
+        self.opened = (list(periods.opened), list(periods.opened.values()))
+        #: durations of the outer ends -> the text with them.
+        self.variants: dict[tuple[int, ...], str] = {}
+
+    def text_with(self, durations: tuple[int, ...]) -> str:
+        text = self.variants.get(durations)
+        if text is None:
+            values = self.values.copy()
+            for (k, _), duration in zip(self.outer, durations, strict=True):
+                values[k] += duration << DURATION_SHIFT
+            text = ",".join(map(str, values))
+            if len(self.variants) < _TEXTS_PER_PATTERN:
+                self.variants[durations] = text
+        return text
 
 
-_STOP: Final = object()
+def _starts_from_idle(prev: int, status: int) -> bool:
+    """BT.CPP's rule: a RUNNING period starts with IDLE -> RUNNING."""
+    return prev == _IDLE and status == _RUNNING
+
+
+def _value(node: TreeNode, prev: NodeStatus, status: NodeStatus) -> int:
+    return node.uid << UID_SHIFT | status
 
 
 class SqliteLogger(BatchLogger):
@@ -88,8 +123,8 @@ class SqliteLogger(BatchLogger):
 
     Rows are written by a thread of the logger, one transaction per batch; ``flush()``
     waits until every row so far is committed, ``close()`` until all are. When the tree
-    changes faster than SQLite can insert (about a microsecond per row), the tick waits for
-    the writer once 64 batches are queued, rather than queueing without limit.
+    changes faster than SQLite can insert (about 0.3 µs a row), the tick waits for the
+    writer once a million rows are queued, rather than queueing without limit.
 
     Args:
         tree: the tree to log.
@@ -126,14 +161,11 @@ class SqliteLogger(BatchLogger):
         self._last_timestamp = 0
         #: uid -> when its current RUNNING period started (µs).
         self._started: dict[int, int] = {}
-        # Bounded: a tree that changes faster than SQLite inserts (a wide tree ticked in a
-        # loop) waits for the writer instead of queueing without limit.
-        self._queue: queue.Queue[list[Row] | _Flushed | object] = queue.Queue(_QUEUED_BATCHES)
-        self._writer_error: BaseException | None = None
-        self._writer = threading.Thread(
-            target=self._write_rows, name=f"aiobt SqliteLogger {path.name}", daemon=True
-        )
-        self._writer.start()
+        #: Runs of rows not given to the writer yet: ``(first timestamp, values' texts)``.
+        self._runs: list[tuple[int, list[str]]] = []
+        self._run_rows = 0
+        self._last_put = 0.0
+        self._writer = SqliteWriter(self._db, self.session_id, f"aiobt SqliteLogger {path.name}")
         super().__init__(tree, batched=extra_callback is None)
 
     def _prepare(self, tree: Tree, append: bool) -> int:
@@ -162,7 +194,53 @@ class SqliteLogger(BatchLogger):
         return int(session_id)
 
     # -- the tick side --------------------------------------------------------------------------
+    def _consume_batch(self, batch: Batch) -> None:
+        table = self._recorder.table(_value, _value)
+        uids = batch.uids
+
+        def rows_of(pattern: Pattern) -> _Rows:
+            return _Rows(pattern, table, uids)
+
+        last = self._last_timestamp
+        started = self._started
+        runs = self._runs
+        for pattern, time in batch.segments:
+            now = int(time * 1e6)
+            # The primary key: strictly increasing, the changes of a segment one µs apart.
+            first = now if now > last else last + 1
+            rows = pattern.derive(_Rows, rows_of)
+            text = rows.text
+            if rows.outer:  # RUNNING periods that started before this segment
+                durations = [
+                    0 if (start := started.get(uid)) is None else first + k - start
+                    for k, uid in rows.outer
+                ]
+                if any(durations):
+                    text = rows.text_with(tuple(durations))
+            uids_started, positions = rows.opened
+            if uids_started:
+                started.update(zip(uids_started, map(first.__add__, positions), strict=True))
+            if runs and first == last + 1:
+                runs[-1][1].append(text)
+            else:
+                runs.append((first, [text]))
+            last = first + len(pattern) - 1
+        self._last_timestamp = last
+        self._run_rows += len(batch)
+        if self._run_rows >= _ROWS_PER_PUT or batch.last_time - self._last_put >= FLUSH_INTERVAL:
+            self._last_put = batch.last_time
+            self._put_runs()
+
+    def _put_runs(self) -> None:
+        if self._runs:
+            payload: list[Run] = [(first, f"[{','.join(texts)}]") for first, texts in self._runs]
+            self._writer.put_runs(payload, self._run_rows)
+            self._runs = []
+            self._run_rows = 0
+
     def consume(self, transitions: Sequence[Transition]) -> None:
+        """Each transition as it comes (the unbatched logger; ``_consume_batch`` does the
+        same faster)."""
         rows: list[Row] = []
         append = rows.append
         last = self._last_timestamp
@@ -183,51 +261,28 @@ class SqliteLogger(BatchLogger):
             append((last, session, node.uid, duration, int(status), data))
         self._last_timestamp = last
         if rows:
-            self._queue.put(rows)
+            self._writer.put_rows(rows)
 
-    # -- the writer thread ----------------------------------------------------------------------
-    def _write_rows(self) -> None:
-        db = self._db
-        stop = False
-        while not stop:
-            items = [self._queue.get()]
-            # Everything queued meanwhile too: one transaction for all of it.
-            while not self._queue.empty() and len(items) < _QUEUED_BATCHES:
-                items.append(self._queue.get())
-            rows = [row for item in items if isinstance(item, list) for row in item]
-            if rows and self._writer_error is None:
-                try:
-                    db.execute("BEGIN")
-                    db.executemany(_INSERT, rows)
-                    db.execute("COMMIT")
-                except sqlite3.Error as exc:
-                    self._writer_error = exc
-            for item in items:
-                if isinstance(item, _Flushed):
-                    item.done.set()
-                elif item is _STOP:
-                    stop = True
-
+    # -- the output ---------------------------------------------------------------------------
     def _raise_writer_error(self) -> None:
-        error = self._writer_error
+        error = self._writer.error
         if error is not None:
-            self._writer_error = None
+            self._writer.error = None
             raise LoggerError(f"SqliteLogger: cannot write '{self.path}': {error}") from error
 
     def _flush_output(self) -> None:
-        marker = _Flushed()
-        self._queue.put(marker)
-        marker.done.wait()
+        self._put_runs()
+        self._writer.flush()
         self._raise_writer_error()
 
     def _close_output(self) -> None:
-        self._queue.put(_STOP)
-        self._writer.join()
+        self._put_runs()
+        self._writer.close()
         try:
-            if self._writer_error is None:
+            if self._writer.error is None:
                 self._db.execute("PRAGMA optimize;")
         except sqlite3.Error as exc:
-            self._writer_error = exc
+            self._writer.error = exc
         finally:
             self._db.close()
         self._raise_writer_error()

@@ -9,6 +9,7 @@ from types import TracebackType
 from typing import TYPE_CHECKING
 
 from ..status import NodeStatus
+from ._recorder import recorder_of
 
 if TYPE_CHECKING:
     from ..nodes.tree_node import TreeNode
@@ -23,21 +24,26 @@ class StatusChangeLogger:
 
     ``callback(timestamp, node, prev_status, status)`` is called synchronously on each actual
     change, including changes back to IDLE (``transition_to_idle``, True by default).
+    ``timestamp`` is in seconds, from the event loop's clock anchored to the wall clock
+    (virtual under ``aiobt.testing``): the time the tick started for every change of a tick,
+    the change's own time for a change outside ticks (a halt from ``halt_tree()``). Every
+    observer of the tree sees the same timestamp for a change.
     A node that returns SKIPPED is notified as ``IDLE -> SKIPPED -> IDLE``; this logger shows
     those two changes only with ``show_skipped = True`` (False by default: BT.CPP's loggers
     never see SKIPPED, and the conformance traces are BT.CPP's). ``enabled = False`` pauses
     it; ``close()`` (or leaving ``with logger:``) unsubscribes.
 
     The loggers of ``aiobt.loggers`` and ``TreeObserver`` are ``BatchLogger`` s instead: they
-    show SKIPPED, and take the changes in batches, which costs the tick less.
+    show SKIPPED, and take the changes in batches, which costs the tick much less (a callback
+    per change costs about what the tick of that node costs).
     """
 
     def __init__(self, tree: Tree) -> None:
         self.enabled = True
         self.transition_to_idle = True
         self.show_skipped = False
-        self._observers = tree._context.observers
-        self._observers.append(self._on_change)
+        self._recorder = recorder_of(tree)
+        self._recorder.add_callback(self._on_change)
         self._closed = False
 
     def _on_change(
@@ -63,7 +69,7 @@ class StatusChangeLogger:
         """Stop observing the tree."""
         if not self._closed:
             self._closed = True
-            self._observers.remove(self._on_change)
+            self._recorder.remove_callback(self._on_change)
 
     def __enter__(self) -> StatusChangeLogger:
         return self

@@ -413,7 +413,6 @@ class _Builder:
         node.registration_id = registration_id
         node._element = element
         node._context = self.context
-        node._observers = self.context.observers
         node._conditions = conditions if conditions.has_any() else None
 
     def _script(self, element: NodeElement, attribute: str, code: str) -> Any:
