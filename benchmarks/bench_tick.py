@@ -24,6 +24,7 @@ Prints microseconds per node-tick and the ratios. Run: ``python benchmarks/bench
 
 from __future__ import annotations
 
+import socket
 import tempfile
 import time
 from collections.abc import Callable
@@ -34,7 +35,13 @@ from typing import Any
 import anyio
 
 import aiobt
-from aiobt.loggers import ChromeTraceLogger, FileLogger2, JsonLinesLogger, SqliteLogger
+from aiobt.loggers import (
+    ChromeTraceLogger,
+    FileLogger2,
+    Groot2Publisher,
+    JsonLinesLogger,
+    SqliteLogger,
+)
 from aiobt.observers import BatchLogger
 
 ROUNDS = 5  # best of ROUNDS; each round runs enough ticks to last about 0.2 s
@@ -68,12 +75,13 @@ TREES: dict[str, tuple[str, int]] = {
 #: The observers of each observed row (its tree is ``wide``).
 OBSERVED: dict[str, tuple[str, ...]] = {
     "wide+log": ("observer", "btlog", "sqlite"),
-    "wide+all": ("observer", "btlog", "sqlite", "jsonl", "chrome"),
+    "wide+all": ("observer", "btlog", "sqlite", "jsonl", "chrome", "groot"),
     "+observer": ("observer",),
     "+btlog": ("btlog",),
     "+sqlite": ("sqlite",),
     "+jsonl": ("jsonl",),
     "+chrome": ("chrome",),
+    "+groot": ("groot",),
 }
 #: The observed rows BT.CPP has (its FileLogger).
 BTCPP_OBSERVED = ("wide+log", "wide+all")
@@ -100,7 +108,22 @@ _MAKERS: dict[str, Callable[[aiobt.Tree, Path], BatchLogger]] = {
     "sqlite": lambda tree, folder: SqliteLogger(tree, folder / "run.db3"),
     "jsonl": lambda tree, folder: JsonLinesLogger(tree, folder / "run.jsonl"),
     "chrome": lambda tree, folder: ChromeTraceLogger(tree, folder / "run.json"),
+    "groot": lambda tree, folder: Groot2Publisher(tree, _free_port_pair()),
 }
+
+
+def _free_port_pair() -> int:
+    """A port p with p and p + 1 free on 127.0.0.1 (the Groot2 publisher's REP and PUB)."""
+    for _ in range(50):
+        with socket.socket() as first, socket.socket() as second:
+            first.bind(("127.0.0.1", 0))
+            port = int(first.getsockname()[1])
+            try:
+                second.bind(("127.0.0.1", port + 1))
+            except OSError:
+                continue
+            return port
+    raise RuntimeError("no two consecutive free ports on 127.0.0.1")
 
 
 def _attach(shape: str, tree: aiobt.Tree, folder: Path, stack: ExitStack) -> list[BatchLogger]:

@@ -29,6 +29,7 @@ import anyio
 
 from ..errors import LoggerError
 from ..json_export import export_blackboard_to_json
+from ..observers._segments import CODES_PER_NODE, Batch, Pattern
 from ..observers.batch import BatchLogger, Transition
 from ..status import NodeStatus
 from ..xml.writer import write_tree_to_xml
@@ -63,6 +64,10 @@ FAILURE = NodeStatus.FAILURE
 SKIPPED = NodeStatus.SKIPPED
 
 _TRANSITION = struct.Struct("<HB")
+#: Distinct patterns kept before they are written into the STATUS buffer anyway.
+_MAX_PENDING_PATTERNS: Final = 256
+#: The key of the status writes derived once per pattern.
+_STATUS_WRITES: Final = "groot2-status"
 
 
 class Groot2Publisher(BatchLogger):
@@ -122,6 +127,10 @@ class Groot2Publisher(BatchLogger):
                 status += _TRANSITION.pack(node.uid, 0)
         self._status = status
         self._offsets = offsets
+        #: Distinct tick patterns not yet written into the STATUS buffer (see
+        #: ``_consume_batch``), in the order of their last occurrence.
+        self._patterns: dict[Pattern, None] = {}
+        self._uids: Sequence[int] = ()
         self._recording = False
         self._recording_start_us = 0
         self._transitions: deque[tuple[int, int, int]] = deque(maxlen=MAX_RECORDED)
@@ -150,6 +159,51 @@ class Groot2Publisher(BatchLogger):
         self._context.add_service(self)
 
     # -- statuses -----------------------------------------------------------------------------
+    def _consume_batch(self, batch: Batch) -> None:
+        # The STATUS buffer only needs each node's last status. A tick's pattern sets the same
+        # bytes whenever it recurs, so only the distinct patterns are kept, in the order of
+        # their last occurrence, and written into the buffer when a reply needs it: for each
+        # node the last pattern that touched it wins, as it did in time.
+        if self._recording:
+            self._apply_patterns()
+            self.consume(batch.transitions())
+            return
+        pending = self._patterns
+        for pattern, _time in batch.segments:
+            pending.pop(pattern, None)  # re-inserted: the order is that of last occurrence
+            pending[pattern] = None
+        self._uids = batch.uids
+        if len(pending) > _MAX_PENDING_PATTERNS:
+            self._apply_patterns()
+
+    def _apply_patterns(self) -> None:
+        pending = self._patterns
+        if not pending:
+            return
+        status = self._status
+        for pattern in pending:
+            for offset, code in pattern.derive(_STATUS_WRITES, self._status_writes):
+                status[offset] = code
+        pending.clear()
+
+    def _status_writes(self, pattern: Pattern) -> list[tuple[int, int]]:
+        """The (buffer offset, status byte) of every change of ``pattern``, in order."""
+        offsets = self._offsets
+        uids = self._uids
+        writes = []
+        for code in pattern.codes:
+            index, rest = divmod(code, CODES_PER_NODE)
+            offset = offsets.get(uids[index])
+            if offset is not None:
+                previous, new = divmod(rest, 5)
+                writes.append((offset, 10 + previous if new == 0 else new))
+        return writes
+
+    def _current(self) -> None:
+        """Every change so far is in the STATUS buffer (and the recorded transitions)."""
+        self._drain()
+        self._apply_patterns()
+
     def consume(self, transitions: Sequence[Transition]) -> None:
         status = self._status
         offsets = self._offsets
@@ -168,6 +222,8 @@ class Groot2Publisher(BatchLogger):
         """The server loop (a task of the tree's scope)."""
         zmq = self._zmq
         server = self._server
+        if self.closed or server.closed:  # closed before its scope opened: nothing to serve
+            return
         fd = server.getsockopt(zmq.FD)
         self._last_request = anyio.current_time()
         try:
@@ -186,10 +242,13 @@ class Groot2Publisher(BatchLogger):
                         self._enable_all_hooks(False)
         finally:
             self._serving = None
-            if self.closed:
-                self._close_sockets()
-            else:
-                self.close()
+            self._end_serving()
+
+    def _end_serving(self) -> None:
+        if self.closed:
+            self._close_sockets()  # close() was called while serving
+        else:
+            self.close()  # the scope closed
 
     def _heartbeat(self) -> None:
         self._last_request = anyio.current_time()
@@ -221,7 +280,7 @@ class Groot2Publisher(BatchLogger):
         if request is RequestType.FULLTREE:
             return [self._xml]
         if request is RequestType.STATUS:
-            self._drain()
+            self._current()
             return [bytes(self._status)]
         if request is RequestType.BLACKBOARD:
             return [self._blackboards(frames[1].decode())]
@@ -248,7 +307,7 @@ class Groot2Publisher(BatchLogger):
         if request is RequestType.TOGGLE_RECORDING:
             return self._toggle_recording(frames[1])
         assert request is RequestType.GET_TRANSITIONS
-        self._drain()
+        self._current()
         recorded, self._transitions = self._transitions, deque(maxlen=MAX_RECORDED)
         out = bytearray()
         for elapsed, uid, status in recorded:
@@ -397,14 +456,14 @@ class Groot2Publisher(BatchLogger):
     # -- recording ----------------------------------------------------------------------------
     def _toggle_recording(self, command: bytes) -> list[bytes]:
         if command == b"start":
-            self._drain()
+            self._current()
             now_us = int(self._context.observer_time() * 1e6)
             self._recording_start_us = now_us
             self._transitions.clear()
             self._recording = True
             return [str(now_us).encode()]
         if command == b"stop":
-            self._drain()
+            self._current()
             self._recording = False
         return []
 
@@ -413,9 +472,9 @@ class Groot2Publisher(BatchLogger):
         """Stop serving: hooks removed (paused breakpoints released), sockets closed."""
         if self.closed:
             return
+        self._context.remove_service(self)
         self._remove_all_hooks()
         super().close()
-        self._context.remove_service(self)
         serving = self._serving
         if serving is not None:
             serving.cancel()  # the serving task closes the sockets as it ends
