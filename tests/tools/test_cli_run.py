@@ -8,7 +8,7 @@ import socket
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import httpx
@@ -192,9 +192,9 @@ RELOADED = """<root BTCPP_format="4">
 """
 
 
-def test_run_reload_replaces_the_tree_and_carries_the_blackboard(tmp_path: Path) -> None:
-    """The running tree waits on a gate; rewriting the file halts it and runs the new one,
-    which sees the blackboard the old one wrote (``answer``)."""
+def _run_reloading(tmp_path: Path, change: Callable[[Path, Path], object]) -> tuple[int, str, str]:
+    """``aiobt run --reload`` on a tree waiting on a gate file; ``change(tree, gate)`` is
+    called while it runs. Returns the exit status, stdout and stderr (bounded waits)."""
     gate = tmp_path / "gate"
     tree = tmp_path / "gated.xml"
     tree.write_text(GATED.replace("{path}", str(gate)))
@@ -207,39 +207,32 @@ def test_run_reload_replaces_the_tree_and_carries_the_blackboard(tmp_path: Path)
     )
     try:
         time.sleep(1.0)  # the old tree is running, waiting on its gate
-        tree.write_text(RELOADED)
+        change(tree, gate)
         out, err = process.communicate(timeout=TIMEOUT)
     finally:
         if process.poll() is None:
             process.kill()
             process.communicate()
-    assert process.returncode == 0, err
-    assert f"aiobt run: reloaded {tree}" in err
+    return process.returncode, out, err
+
+
+def test_run_reload_replaces_the_tree_and_carries_the_blackboard(tmp_path: Path) -> None:
+    """Rewriting the file halts the running tree and runs the new one, which sees the
+    blackboard the old one wrote (``answer``)."""
+    code, out, err = _run_reloading(tmp_path, lambda tree, gate: tree.write_text(RELOADED))
+    assert code == 0, err
+    assert f"aiobt run: reloaded {tmp_path / 'gated.xml'}" in err
     assert out.startswith("SUCCESS (Gated, ")
 
 
 def test_run_reload_keeps_the_old_tree_when_the_new_file_does_not_load(tmp_path: Path) -> None:
-    gate = tmp_path / "gate"
-    tree = tmp_path / "gated.xml"
-    tree.write_text(GATED.replace("{path}", str(gate)))
-    process = subprocess.Popen(
-        [sys.executable, "-m", "aiobt", "run", str(tree), "--nodes", NODES, "--reload"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=DATA,
-    )
-    try:
-        time.sleep(1.0)
+    def break_then_open(tree: Path, gate: Path) -> None:
         tree.write_text("<root BTCPP_format='4'><BehaviorTree ID='Gated'><Nope/>")
         time.sleep(1.0)
         gate.touch()  # the old tree goes on and ends
-        out, err = process.communicate(timeout=TIMEOUT)
-    finally:
-        if process.poll() is None:
-            process.kill()
-            process.communicate()
-    assert process.returncode == 0, err
+
+    code, out, err = _run_reloading(tmp_path, break_then_open)
+    assert code == 0, err
     assert "aiobt run: reload refused, the tree runs on:" in err
     assert out.startswith("SUCCESS (Gated, ")
 
