@@ -30,9 +30,11 @@ UID_SHIFT: Final = 3
 DURATION_SHIFT: Final = 19
 _INSERT: Final = "INSERT INTO Transitions VALUES (?, ?, ?, ?, ?, ?)"
 _INSERT_RUN: Final = (
-    "INSERT INTO Transitions SELECT ?1 + key, ?2, "
+    # Plain ``?`` placeholders, in order: Python 3.12 deprecates numbered ones (``?1``) bound
+    # from a sequence, and 3.14 refuses them.
+    "INSERT INTO Transitions SELECT ? + key, ?, "
     f"(value >> {UID_SHIFT}) & 65535, value >> {DURATION_SHIFT}, value & 7, '' "
-    "FROM json_each(?3)"
+    "FROM json_each(?)"
 )
 #: Rows queued (not yet inserted) at most before ``put`` waits.
 QUEUED_ROWS: Final = 1 << 20

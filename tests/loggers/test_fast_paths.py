@@ -7,6 +7,7 @@ The runs are random trees of built-in nodes (controls, decorators, async Sleeps,
 
 from __future__ import annotations
 
+import contextlib
 import json
 import random
 import sqlite3
@@ -157,7 +158,8 @@ def _output(logger: Any, kind: str, path: Path) -> Any:
         log = read_btlog(path)
         return log.xml, log.transitions
     if kind == "sqlite":
-        with sqlite3.connect(path) as db:
+        # closing(): a connection's own `with` does not close it (Python 3.13 warns).
+        with contextlib.closing(sqlite3.connect(path)) as db:
             return db.execute("SELECT * FROM Transitions ORDER BY timestamp").fetchall()
     if kind == "jsonl":  # without the header and end lines: they have their own times
         return path.read_text(encoding="utf-8").splitlines()[1:-1]
