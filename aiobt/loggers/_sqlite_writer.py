@@ -73,7 +73,7 @@ class SqliteWriter:
         self._items: deque[_Work | _Marker | None] = deque()
         self._queued = 0  # rows queued or being inserted
         self._changed = threading.Condition()
-        self.error: sqlite3.Error | None = None
+        self.error: Exception | None = None
         self._thread = threading.Thread(target=self._serve, name=name, daemon=True)
         self._thread.start()
 
@@ -150,7 +150,7 @@ class SqliteWriter:
                 db.execute(_INSERT_RUN, (first, session, values))
             if work.rows:
                 db.executemany(_INSERT, work.rows)
-        except sqlite3.Error as exc:
+        except Exception as exc:  # any failure, not only sqlite3.Error: the thread must live on
             self.error = exc
             self._rollback()
             return 0
@@ -159,7 +159,7 @@ class SqliteWriter:
     def _commit(self) -> None:
         try:
             self._db.execute("COMMIT")
-        except sqlite3.Error as exc:
+        except Exception as exc:  # any failure, not only sqlite3.Error: the thread must live on
             self.error = exc
             self._rollback()
 
