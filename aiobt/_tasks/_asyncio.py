@@ -27,8 +27,6 @@ from ._body import action_body
 
 
 class AsyncioActionTasks(ActionTasks):
-    eager = sys.version_info >= (3, 11)
-
     def __init__(self) -> None:
         super().__init__()
         self._loop = asyncio.get_running_loop()

@@ -80,7 +80,8 @@ class ActionRun:
         #: The tick that started it is waiting for its first step: don't wake the tree.
         self.inline = False
         self.scope: anyio.CancelScope | None = None
-        #: The backend's task object (for names and reaping).
+        #: The backend's task object. asyncio keeps only weak references to its tasks: this
+        #: one (``ActionTasks.live`` holds the run) keeps a pending task from being collected.
         self.task: object = None
         self._start_waiters: list[Callable[[], None]] | None = None
         self._end_waiters: list[Callable[[], None]] | None = None
@@ -182,9 +183,6 @@ class ActionTasks(ABC):
     def __init__(self) -> None:
         #: Runs whose task has not ended.
         self.live: set[ActionRun] = set()
-
-    #: True when ``start`` runs the coroutine's first step before it returns.
-    eager: bool = False
 
     @abstractmethod
     def start(self, run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:

@@ -19,8 +19,6 @@ from ._body import action_body
 
 
 class TrioActionTasks(ActionTasks):
-    eager = False
-
     def __init__(self, task_group: anyio.abc.TaskGroup) -> None:
         super().__init__()
         self._group = task_group

@@ -67,32 +67,9 @@ class Receiver(Protocol):
     def _receive(self, batch: Batch) -> None: ...
 
 
-class _Stamped:
-    """The sink outside ticks: each change gets its own time. The envelope appends a change
-    as three items; the third one completes it."""
-
-    __slots__ = ("_recorder", "pending")
-
-    def __init__(self, recorder: Recorder) -> None:
-        self._recorder = recorder
-        self.pending: list[Any] = []
-
-    def append(self, item: Any) -> None:
-        pending = self.pending
-        pending.append(item)
-        if len(pending) < 3:
-            return
-        recorder = self._recorder
-        timestamp = recorder.context.observer_time()
-        recorder.mark(timestamp, merge=True)
-        recorder.records.extend(pending)
-        pending.clear()
-        recorder.maybe_deliver(timestamp)
-
-
-class _Dispatch:
-    """The sink while per-change callbacks are subscribed: each is called on each change,
-    as it happens."""
+class _ChangeSink:
+    """A sink that handles each change on its own: the envelope appends a change as three
+    items (node, previous, status); the third one completes it and calls ``changed``."""
 
     __slots__ = ("_recorder", "pending")
 
@@ -107,6 +84,35 @@ class _Dispatch:
             return
         node, prev, status = pending
         pending.clear()
+        self.changed(node, prev, status)
+
+    def changed(self, node: Any, prev: Any, status: Any) -> None:
+        raise NotImplementedError
+
+
+class _Stamped(_ChangeSink):
+    """The sink outside ticks: each change gets its own time."""
+
+    __slots__ = ()
+
+    def changed(self, node: Any, prev: Any, status: Any) -> None:
+        recorder = self._recorder
+        timestamp = recorder.context.observer_time()
+        recorder.mark(timestamp, merge=True)
+        records = recorder.records
+        records.append(node)
+        records.append(prev)
+        records.append(status)
+        recorder.maybe_deliver(timestamp)
+
+
+class _Dispatch(_ChangeSink):
+    """The sink while per-change callbacks are subscribed: each is called on each change,
+    as it happens."""
+
+    __slots__ = ()
+
+    def changed(self, node: Any, prev: Any, status: Any) -> None:
         recorder = self._recorder
         outside = not recorder.in_tick
         timestamp = recorder.context.observer_time() if outside else recorder.tick_time
