@@ -171,7 +171,10 @@ async def test_delay_in_a_parallel_wakes_its_quiet_parent(virtual_time: bool) ->
         start = anyio.current_time()  # before the tick that arms the timers
         assert await tree.tick_exactly_once() is RUNNING
         first, second = tree.root_node.iter_children()
-        assert first._quiet and second._quiet
+        # A loaded machine can spend the 30 ms (or the 60 ms) inside the first tick itself.
+        elapsed = anyio.current_time() - start
+        assert first._quiet or elapsed >= 0.03
+        assert second._quiet or elapsed >= 0.06
         with anyio.fail_after(10):
             assert await tree.tick_while_running(sleep=None) is SUCCESS
     check_duration(anyio.current_time() - start, 0.06, virtual_time)

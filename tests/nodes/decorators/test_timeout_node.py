@@ -289,7 +289,10 @@ async def test_timeout_over_a_pending_coroutine_is_quiet_and_its_deadline_wakes_
         start = anyio.current_time()  # before the tick that arms the timers
         assert await tree.tick_exactly_once() is RUNNING
         first, second = tree.root_node.iter_children()
-        assert first._quiet and second._quiet
+        # On a loaded machine the first tick itself can outlast the 30 ms deadline (CI saw
+        # 115 ms): the first Timeout is then already awake, which is what this test is about.
+        assert first._quiet or anyio.current_time() - start >= 0.03
+        assert second._quiet
         with anyio.fail_after(5):
             assert await tree.tick_while_running(sleep=None) is FAILURE
     check_duration(anyio.current_time() - start, 0.03, virtual_time)
