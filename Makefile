@@ -8,7 +8,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 LINTED := aiobt tests benchmarks examples conftest.py
 
-.PHONY: test demo lint typecheck pytest conformance bench ci clean system-deps docs-images
+.PHONY: test demo lint typecheck pytest conformance bench bench-all ci clean system-deps docs-images
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -48,12 +48,17 @@ demo: $(STAMP)
 	$(PY) examples/demo.py
 
 bench: $(STAMP)
-	$(PY) benchmarks/bench_script.py
-	$(PY) benchmarks/bench_tick.py
+	for script in benchmarks/bench_*.py; do $(PY) $$script || exit 1; done
+
+# Every benchmark on every claimed Python (.venv-bench-3.x each), then the README's chart.
+bench-all: $(STAMP)
+	$(PY) benchmarks/run_all.py
+	$(PY) -m pip install --quiet 'matplotlib>=3.7'
+	$(PY) benchmarks/chart.py -o docs/images/performance.svg
 
 # The whole CI: `make test`, then the suite on every other Python the package claims.
 ci:
 	.ci/run
 
 clean:
-	rm -rf .venv .venv-3.* build *.egg-info
+	rm -rf .venv .venv-3.* .venv-bench-3.* build *.egg-info

@@ -10,6 +10,7 @@ the user's CI would.
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -82,3 +83,52 @@ def test_pytest_without_the_test_requirements_says_what_to_install() -> None:
         "ERROR: aiobt's test suite needs pytest-timeout: install the test requirements with "
         "`pip install -e '.[test]'` (`make test` sets up .venv with them)"
     )
+
+
+_IMPORTED_DISTRIBUTIONS = """\
+import importlib.metadata, json, sys, sysconfig
+before = set(sys.modules)  # what site loaded (setuptools' .pth hook, for one)
+import aiobt
+stdlib = sysconfig.get_paths()["stdlib"]
+owners = importlib.metadata.packages_distributions()
+found = set()
+for name, module in list(sys.modules.items()):
+    if name in before:
+        continue
+    top = name.partition(".")[0]
+    origin = getattr(module, "__file__", None) or ""
+    if top in sys.stdlib_module_names or top == "aiobt" or origin.startswith(stdlib):
+        continue
+    found.update(owners.get(top, []))
+print(json.dumps(sorted(found)))
+"""
+
+
+def _required_closure(distribution: str) -> set[str]:
+    """``distribution`` and what its requirements without extras need, transitively."""
+    import importlib.metadata
+    import re
+
+    seen: set[str] = set()
+    todo = [distribution]
+    while todo:
+        name = re.split(r"[<>=!~;\[ ]", todo.pop(), maxsplit=1)[0].strip().lower()
+        name = name.replace("_", "-")
+        if name in seen:
+            continue
+        seen.add(name)
+        try:
+            requires = importlib.metadata.requires(name) or []
+        except importlib.metadata.PackageNotFoundError:
+            continue
+        todo.extend(r for r in requires if "extra ==" not in r)
+    return seen
+
+
+def test_import_aiobt_needs_only_its_declared_dependencies() -> None:
+    """``import aiobt`` in a fresh interpreter loads no distribution that a plain
+    ``pip install aiobt`` would not bring (sniffio came only through the test extra's trio)."""
+    result = _run(["-c", _IMPORTED_DISTRIBUTIONS], PROJECT)
+    assert result.returncode == 0, result.stderr
+    imported = {name.lower().replace("_", "-") for name in json.loads(result.stdout)}
+    assert imported - _required_closure("aiobt") == set()
