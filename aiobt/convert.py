@@ -21,6 +21,7 @@ __all__ = (
     "check_int64",
     "convert_from_string",
     "converter_for",
+    "converters_generation",
     "copy_into",
     "int_text",
     "is_casting_safe",
@@ -496,6 +497,18 @@ def register_converter(target: object, converter: Callable[[str], object]) -> No
             raise ValueError(f"Can't convert string [{text}] to {name}: {exc}") from exc
 
     _custom_converters[target] = convert
+    global _converters_generation
+    _converters_generation += 1
+
+
+#: Counts register_converter() calls: what a literal converts to may have changed since.
+_converters_generation = 0
+
+
+def converters_generation() -> int:
+    """A number that changes with every :func:`register_converter` (tree plans made before
+    are then made again: their literals were converted with the converters of the time)."""
+    return _converters_generation
 
 
 def converter_for(

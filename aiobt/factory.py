@@ -12,10 +12,13 @@ import inspect
 import warnings
 from collections import OrderedDict
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, TypeVar
 
+from ._registry import NodeBuilder, NodeManifest, NodeRegistration
+from .blackboard import Blackboard
+from .convert import converters_generation
 from .errors import LogicError, RegistrationError
 from .nodes.actions.test_node import TestNodeConfig
 from .nodes.builtins import BUILTIN_NODES
@@ -25,14 +28,14 @@ from .nodes.tree_node import NodeConfig, TreeNode
 from .ports import PortInfo, validate_port_name
 from .status import NodeType
 from .substitution import SubstitutionRule, parse_substitution_json
+from .xml.builder import build_tree, check_document
 from .xml.model import Document, PortModel, TreeDefinition
+from .xml.plan import TreePlan, instantiate
 from .xml.reader import ReaderLimits, read_file, read_text
 
 if TYPE_CHECKING:
-    from .blackboard import Blackboard
     from .tree import Tree
 
-NodeBuilder = Callable[[str, NodeConfig], TreeNode]
 F = TypeVar("F", bound=Callable[..., Any])
 
 #: Seconds a halted task gets to finish its cleanup before HaltTimeoutError.
@@ -43,33 +46,17 @@ DEFAULT_HALT_TIMEOUT = 5.0
 DOCUMENT_CACHE_SIZE = 64
 #: Texts longer than this (in characters) are parsed on every call, never cached: the cache
 #: must stay small whatever the callers send.
-CACHEABLE_TEXT = 64 * 1024
-
-
-@dataclass(frozen=True)
-class NodeManifest:
-    """What the loader knows of a registered node type."""
-
-    registration_id: str
-    node_type: NodeType
-    ports: tuple[PortInfo, ...]
-    description: str = ""
-
-    def port(self, name: str) -> PortInfo | None:
-        for info in self.ports:
-            if info.name == name:
-                return info
-        return None
-
-
-@dataclass(frozen=True)
-class NodeRegistration:
-    """A registered ID: its manifest and how to build an instance."""
-
-    manifest: NodeManifest
-    builder: NodeBuilder
-    node_class: type[TreeNode]
-    builtin: bool = False
+CACHEABLE_TEXT = 1024 * 1024
+#: The most characters the cached texts hold together (the oldest go first).
+DOCUMENT_CACHE_CHARS = 4 * 1024 * 1024
+#: How many tree plans a factory keeps (see ``BehaviorTreeFactory.create_tree``), and how
+#: many nodes they may hold together (the least recently used go first; a tree larger than
+#: that is built from its definition every time).
+PLAN_CACHE_SIZE = 64
+PLAN_CACHE_NODES = 200_000
+#: The SubTree ports of a tree without a ``<TreeNodesModel>`` entry (one object, so that a
+#: plan can tell it has not changed).
+_NO_PORTS: Mapping[str, PortModel] = MappingProxyType({})
 
 
 def _check_ports(registration_id: str, ports: Iterable[PortInfo]) -> tuple[PortInfo, ...]:
@@ -116,9 +103,20 @@ class BehaviorTreeFactory:
         #: The ``main_tree_to_execute`` of the first document that named one.
         self._main_tree: str | None = None
         #: ``<TreeNodesModel>`` SubTree ports by tree ID (a later port of the same name wins).
+        #: A tree's dict is replaced, never changed: a plan tells by its identity that the
+        #: ports it was made with still hold.
         self._subtree_models: dict[str, dict[str, PortModel]] = {}
-        #: (text, limits) -> its parsed document, least recently used first.
-        self._parsed: OrderedDict[tuple[str, ReaderLimits], Document] = OrderedDict()
+        #: (text, limits) -> its parsed document and the ``_version`` it was last checked
+        #: at, least recently used first.
+        self._parsed: OrderedDict[tuple[str, ReaderLimits], tuple[Document, int]] = OrderedDict()
+        self._parsed_chars = 0
+        #: Changes with every registration, enum or substitution rule: what a plan rests on
+        #: besides the tree definitions (which it checks one by one).
+        self._version = 0
+        #: (tree ID, id of its definition) -> the plan of that tree and the (``_version``,
+        #: converters generation) it was made at, least recently used first.
+        self._plans: OrderedDict[tuple[str, int], tuple[TreePlan, tuple[int, int]]] = OrderedDict()
+        self._plan_nodes = 0
         for registration_id, node_class in BUILTIN_NODES.items():
             self._register(
                 registration_id, node_class, node_class, node_class.provided_ports(), builtin=True
@@ -153,6 +151,13 @@ class BehaviorTreeFactory:
         self._registrations[registration_id] = NodeRegistration(
             manifest, builder, node_class, builtin
         )
+        self._changed()
+
+    def _changed(self) -> None:
+        """A registration, enum or substitution rule changed: no plan made before holds."""
+        self._version += 1
+        self._plans.clear()
+        self._plan_nodes = 0
 
     def register_node_type(
         self,
@@ -267,6 +272,7 @@ class BehaviorTreeFactory:
         if registration.builtin:
             raise LogicError(f"You can not remove the builtin registration ID [{registration_id}]")
         del self._registrations[registration_id]
+        self._changed()
 
     def registration(self, registration_id: str) -> NodeRegistration | None:
         return self._registrations.get(registration_id)
@@ -314,6 +320,7 @@ class BehaviorTreeFactory:
                 f"TestNodeConfig (got {rule!r})"
             )
         self._substitutions[filter] = rule
+        self._changed()
 
     def load_substitution_rule_from_json(self, json_text: str) -> None:
         """Add the rules of a JSON document (BT.CPP ``loadSubstitutionRuleFromJSON``; the
@@ -327,6 +334,7 @@ class BehaviorTreeFactory:
 
     def clear_substitution_rules(self) -> None:
         self._substitutions.clear()
+        self._changed()
 
     @property
     def substitution_rules(self) -> Mapping[str, SubstitutionRule]:
@@ -344,7 +352,9 @@ class BehaviorTreeFactory:
                 f"Registering the enum [{name}] twice with different values, first {old} "
                 f"and later {value}"
             )
-        self._enums[name] = int(value)
+        if old is None:
+            self._enums[name] = int(value)
+            self._changed()
 
     def register_scripting_enums(self, enum_class: type[enum.IntEnum]) -> None:
         """Register every member of an ``IntEnum``."""
@@ -362,40 +372,57 @@ class BehaviorTreeFactory:
         A tree ID registered before is replaced. The document's remarks (a missing
         ``BTCPP_format``...) are issued as :class:`~aiobt.errors.LoadWarning`.
         """
-        self._add_document(self._read_text(xml), stacklevel=3)
+        self._add_text(xml, stacklevel=4)
 
     def register_behavior_tree_from_file(self, path: str | Path) -> None:
         """Load every ``<BehaviorTree>`` of a file; includes are relative to it."""
         self._add_document(read_file(path, limits=self.reader_limits), stacklevel=3)
 
-    def _read_text(self, xml: str) -> Document:
-        """The document of *xml*, from the cache when the same text was read before.
+    def _add_text(self, xml: str, *, stacklevel: int) -> Document:
+        """Register the trees of *xml*, parsed and checked once while the text stays in the
+        cache and the registrations stay the same.
 
         Only self-contained texts are cached: one with ``<include>`` reads files, which may
         change, relative to the working directory, which may change too.
         """
         key = (xml, self.reader_limits)
-        cacheable = len(xml) <= CACHEABLE_TEXT
-        if cacheable:
-            document = self._parsed.get(key)
-            if document is not None:
-                self._parsed.move_to_end(key)
-                return document
+        cached = self._parsed.get(key)
+        if cached is not None:
+            self._parsed.move_to_end(key)
+            document, checked = cached
+            if checked != self._version:
+                self._parsed[key] = (document, self._version)
+            self._add_document(
+                document, stacklevel=stacklevel, check=checked != self._version, warn=True
+            )
+            return document
         document = read_text(xml, limits=self.reader_limits)
-        if cacheable and not document.included_files:
-            self._parsed[key] = document
-            if len(self._parsed) > DOCUMENT_CACHE_SIZE:
-                self._parsed.popitem(last=False)
+        self._add_document(document, stacklevel=stacklevel)
+        if len(xml) <= CACHEABLE_TEXT and not document.included_files:
+            self._parsed[key] = (document, self._version)
+            self._parsed_chars += len(xml)
+            while (
+                len(self._parsed) > DOCUMENT_CACHE_SIZE or self._parsed_chars > DOCUMENT_CACHE_CHARS
+            ):
+                (old, _), _ = self._parsed.popitem(last=False)
+                self._parsed_chars -= len(old)
         return document
 
-    def _add_document(self, document: Document, *, stacklevel: int = 2, check: bool = True) -> None:
+    def _add_document(
+        self,
+        document: Document,
+        *,
+        stacklevel: int = 2,
+        check: bool = True,
+        warn: bool | None = None,
+    ) -> None:
         """Register the trees of *document*; ``stacklevel`` is that of the user's call, as
         seen from here, for the warnings; ``check=False`` skips the load-time checks and
-        the warnings, for tools that run and report them themselves (aiobt.check)."""
-        from .xml.builder import check_document
-
+        (unless ``warn``) the warnings, for tools that run and report them themselves
+        (aiobt.check), and for a cached document checked with the same registrations."""
         if check:
             check_document(self, document)
+        if check if warn is None else warn:
             for warning in document.warnings:
                 warnings.warn(warning, stacklevel=stacklevel)
         for definition in document.trees:
@@ -404,9 +431,12 @@ class BehaviorTreeFactory:
             self._main_tree = document.main_tree_to_execute
         for model in document.node_models:
             if model.kind == "SubTree":
-                ports = self._subtree_models.setdefault(model.node_id, {})
-                for port in model.ports:
-                    ports[port.name] = port
+                ports = self._subtree_models.get(model.node_id, _NO_PORTS)
+                if any(ports.get(port.name) is not port for port in model.ports):
+                    merged = dict(ports)
+                    for port in model.ports:
+                        merged[port.name] = port
+                    self._subtree_models[model.node_id] = merged
 
     def registered_behavior_trees(self) -> list[str]:
         return list(self._trees)
@@ -417,39 +447,82 @@ class BehaviorTreeFactory:
     def subtree_ports(self, tree_id: str) -> Mapping[str, PortModel]:
         """The ports the registered ``<TreeNodesModel>`` sections declare for
         ``<SubTree ID="tree_id">``, merged in load order (empty when none does)."""
-        return self._subtree_models.get(tree_id, {})
+        return self._subtree_models.get(tree_id, _NO_PORTS)
 
     def clear_registered_behavior_trees(self) -> None:
         self._trees.clear()
         self._main_tree = None
         self._subtree_models.clear()
+        self._plans.clear()
+        self._plan_nodes = 0
 
     # -- tree creation ------------------------------------------------------------------------
     def create_tree(self, tree_id: str | None = None, blackboard: Blackboard | None = None) -> Tree:
         """Instantiate a registered tree. Without ``tree_id``: the ``main_tree_to_execute`` of
-        the first document, or the only registered tree."""
-        from .xml.builder import build_tree
+        the first document, or the only registered tree.
 
+        The first creation of a tree checks it and keeps its plan (see :mod:`aiobt.xml.plan`);
+        the next ones build its nodes from the plan, as long as the registrations, enums,
+        substitution rules, converters and the definitions of its trees stay the same. The
+        factory keeps ``PLAN_CACHE_SIZE`` plans of at most ``PLAN_CACHE_NODES`` nodes in all.
+        """
         if tree_id is None:
             tree_id = self._default_main_tree()
-        return build_tree(self, tree_id, blackboard)
+        bb = blackboard if blackboard is not None else Blackboard.create()
+        key = (tree_id, id(self._trees.get(tree_id)))
+        kept = self._plans.get(key)
+        if kept is not None:
+            plan, generation = kept
+            if self._holds(plan, generation):
+                self._plans.move_to_end(key)
+                return instantiate(plan, bb, self._enums, self.halt_timeout)
+            self._forget_plan(key)
+        generation = (self._version, converters_generation())
+        tree, plan = build_tree(self, tree_id, bb)
+        self._keep_plan(key, plan, generation)
+        return tree
+
+    def _holds(self, plan: TreePlan, generation: tuple[int, int]) -> bool:
+        """Whether ``plan`` still creates the tree its definitions describe."""
+        return generation == (self._version, converters_generation()) and all(
+            self._trees.get(tree_id) is definition
+            and self._subtree_models.get(tree_id, _NO_PORTS) is ports
+            for tree_id, definition, ports in plan.definitions
+        )
+
+    def _keep_plan(self, key: tuple[str, int], plan: TreePlan, generation: tuple[int, int]) -> None:
+        if plan.size > PLAN_CACHE_NODES:
+            return
+        self._plans[key] = (plan, generation)
+        self._plan_nodes += plan.size
+        while len(self._plans) > PLAN_CACHE_SIZE or self._plan_nodes > PLAN_CACHE_NODES:
+            self._forget_plan(next(iter(self._plans)))
+
+    def _forget_plan(self, key: tuple[str, int]) -> None:
+        self._plan_nodes -= self._plans.pop(key)[0].size
 
     def create_tree_from_text(self, xml: str, blackboard: Blackboard | None = None) -> Tree:
         """Register the trees of ``xml`` and create its main tree.
 
         Calling it again and again (a tree per request) keeps nothing per call: the trees of
-        the text replace their earlier registration, and a small cache (``DOCUMENT_CACHE_SIZE``
-        texts) saves parsing the same text again.
+        the text replace their earlier registration, and small caches save parsing the same
+        text again (``DOCUMENT_CACHE_SIZE`` texts of at most ``DOCUMENT_CACHE_CHARS``
+        characters in all) and checking the same tree again (see :meth:`create_tree`).
         """
-        return self._create_from_document(self._read_text(xml), blackboard)
+        before = set(self._trees)
+        document = self._add_text(xml, stacklevel=4)
+        return self.create_tree(self._main_of(document, before), blackboard)
 
     def create_tree_from_file(self, path: str | Path, blackboard: Blackboard | None = None) -> Tree:
         """Register the trees of a file and create its main tree."""
-        return self._create_from_document(read_file(path, limits=self.reader_limits), blackboard)
-
-    def _create_from_document(self, document: Document, blackboard: Blackboard | None) -> Tree:
+        document = read_file(path, limits=self.reader_limits)
         before = set(self._trees)
-        self._add_document(document, stacklevel=4)
+        self._add_document(document, stacklevel=3)
+        return self.create_tree(self._main_of(document, before), blackboard)
+
+    def _main_of(self, document: Document, before: set[str]) -> str:
+        """The tree to create from a document just registered (``before``: the tree IDs
+        registered until then)."""
         main = document.main_tree_to_execute
         if main is None and len(document.trees) == 1:
             main = document.trees[0].tree_id
@@ -459,7 +532,7 @@ class BehaviorTreeFactory:
                 main = new[0]
         if main is None:
             main = self._default_main_tree()
-        return self.create_tree(main, blackboard)
+        return main
 
     def _default_main_tree(self) -> str:
         if self._main_tree is not None:

@@ -92,8 +92,18 @@ class _Literal:
         self.value = value
 
 
+#: What ``TreeNode.__init__`` derives from a config's ports (the node class it was derived
+#: for, ``_port_info``, ``_inputs``, ``_outputs``): computed once per node of a tree plan and
+#: shared by every tree created from it (see ``NodeConfig.shared``).
+ResolvedPorts = tuple[type, dict[str, PortInfo], dict[str, "_Literal | str"], dict[str, str | None]]
+
+
 class NodeConfig:
-    """What a node receives when it is created: its blackboard, ports, path and uid."""
+    """What a node receives when it is created: its blackboard, ports, path and uid.
+
+    The trees created from one plan (``create_tree()`` of a tree created before) share the
+    port dicts of their nodes' configs: read them, do not change them.
+    """
 
     __slots__ = (
         "blackboard",
@@ -104,6 +114,7 @@ class NodeConfig:
         "other_attributes",
         "output_ports",
         "path",
+        "resolved_ports",
         "uid",
     )
 
@@ -135,6 +146,37 @@ class NodeConfig:
         self.manifest_ports: PortsList | None = manifest_ports
         #: The pre- and post-condition scripts as written: attribute (``_skipIf``) -> code.
         self.conditions: dict[str, str] = dict(conditions or {})
+        #: The ports as a node of the plan resolved them (None: resolve them).
+        self.resolved_ports: ResolvedPorts | None = None
+
+    @classmethod
+    def shared(
+        cls,
+        blackboard: Blackboard,
+        input_ports: dict[str, str],
+        output_ports: dict[str, str],
+        enums: Mapping[str, int],
+        path: str,
+        uid: int,
+        other_attributes: dict[str, str],
+        manifest_ports: PortsList | None,
+        conditions: dict[str, str],
+        resolved_ports: ResolvedPorts | None,
+    ) -> NodeConfig:
+        """A config holding the given dicts themselves, not copies: for the trees created
+        from one plan, which share them."""
+        config = cls.__new__(cls)
+        config.blackboard = blackboard
+        config.input_ports = input_ports
+        config.output_ports = output_ports
+        config.enums = enums
+        config.path = path
+        config.uid = uid
+        config.other_attributes = other_attributes
+        config.manifest_ports = manifest_ports
+        config.conditions = conditions
+        config.resolved_ports = resolved_ports
+        return config
 
 
 class _Sink(Protocol):
@@ -197,14 +239,26 @@ class TreeNode:
         #: the node again would change nothing until ``_wake()`` is called. Parents with many
         #: children (Parallel) skip quiet children, so a tick costs what changed.
         self._quiet = False
+        resolved = config.resolved_ports
+        if resolved is not None and resolved[0] is type(self):
+            # A node of a tree plan: the ports were resolved when the plan was made, and
+            # are only read (a literal's lazy conversion gives every tree the same value).
+            self._port_info: dict[str, PortInfo] = resolved[1]
+            #: port name -> a converted literal or a blackboard key, resolved once.
+            self._inputs: dict[str, _Literal | str] = resolved[2]
+            self._outputs: dict[str, str | None] = resolved[3]
+            return
         declared = config.manifest_ports
         if declared is None:
             declared = self.provided_ports()
-        self._port_info: dict[str, PortInfo] = {p.name: p for p in declared}
-        #: port name -> a converted literal or a blackboard key, resolved once.
-        self._inputs: dict[str, _Literal | str] = {}
-        self._outputs: dict[str, str | None] = {}
+        self._port_info = {p.name: p for p in declared}
+        self._inputs = {}
+        self._outputs = {}
         self._resolve_ports()
+
+    def _resolved_ports(self) -> ResolvedPorts:
+        """What a tree plan shares with the later instances of this node (see NodeConfig)."""
+        return (type(self), self._port_info, self._inputs, self._outputs)
 
     # -- declaration --------------------------------------------------------------------------
     @classmethod

@@ -20,9 +20,7 @@ __all__ = (
 
 import difflib
 import itertools
-import sys
-import weakref
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Final
 
@@ -43,9 +41,24 @@ from ..status import NodeType
 from ..substitution import SubstitutionRule, best_rule
 from ..tree import SubtreeInfo, Tree
 from .model import Document, NodeElement, TreeDefinition
+from .plan import (
+    ADD_CHILD,
+    MAX_TREE_DEPTH,
+    REGISTRATIONS,
+    ROOT,
+    SET_CHILD,
+    NodeStep,
+    ScopeStep,
+    TreePlan,
+    construct,
+    declare_entry,
+    ensure_recursion_limit,
+    type_name,
+    watch_blackboards,
+)
 
 if TYPE_CHECKING:
-    from ..factory import BehaviorTreeFactory, NodeRegistration
+    from .._registry import NodeBuilder, NodeRegistration, Registry
 
 #: XML attribute -> the Conditions slot it fills, in BT.CPP's order (its PreCond, then
 #: PostCond enums): the order write_tree_to_xml writes them in.
@@ -62,12 +75,6 @@ CONDITION_ATTRIBUTES: Final = {
 #: The attributes whose script is a test: its value must not be an assignment.
 PRE_CONDITIONS: Final = frozenset({"_failureIf", "_successIf", "_skipIf", "_while"})
 _AUTOREMAP: Final = "_autoremap"
-#: The deepest tree (levels, SubTrees included) the builder accepts.
-MAX_TREE_DEPTH: Final = 5000
-#: Python frames one level of a tick or halt takes (execute_tick, tick, halt_node...), and the
-#: headroom left for the caller's own frames and the nodes' code.
-_FRAMES_PER_LEVEL: Final = 4
-_FRAME_MARGIN: Final = 500
 _TRUE_WORDS: Final = {
     "true": True,
     "True": True,
@@ -80,28 +87,21 @@ _TRUE_WORDS: Final = {
 }
 
 
-#: The factory's registrations when each tree was created (BT.CPP ``Tree::manifests``), kept
-#: beside the tree: the node models written with it (``write_tree_to_xml``).
-_REGISTRATIONS: weakref.WeakKeyDictionary[Tree, Mapping[str, NodeRegistration]] = (
-    weakref.WeakKeyDictionary()
-)
-
-
 def registrations_of(tree: Tree) -> Mapping[str, NodeRegistration]:
     """The registrations of the factory that created ``tree``, as they were then."""
-    return _REGISTRATIONS.get(tree, {})
+    return REGISTRATIONS.get(tree, {})
 
 
 def _where(element: NodeElement) -> str:
     return f"{element.location}, {element.describe()}"
 
 
-def _suggest(factory: BehaviorTreeFactory, node_id: str) -> list[str]:
+def _suggest(factory: Registry, node_id: str) -> list[str]:
     return difflib.get_close_matches(node_id, factory.registered_ids(), n=3, cutoff=0.6)
 
 
 # -- load-time checks (registerBehaviorTreeFromText) --------------------------------------------
-def check_document(factory: BehaviorTreeFactory, document: Document) -> None:
+def check_document(factory: Registry, document: Document) -> None:
     """The checks BT.CPP runs when a document is registered (VerifyXML)."""
     for definition in document.trees:
         check_tree_id(factory, definition)
@@ -109,7 +109,7 @@ def check_document(factory: BehaviorTreeFactory, document: Document) -> None:
             _check_element(factory, element)
 
 
-def check_tree_id(factory: BehaviorTreeFactory, definition: TreeDefinition) -> None:
+def check_tree_id(factory: Registry, definition: TreeDefinition) -> None:
     """A ``<BehaviorTree ID>`` must not be the ID of a registered node."""
     if factory.registration(definition.tree_id) is not None:
         raise XMLError(
@@ -120,7 +120,7 @@ def check_tree_id(factory: BehaviorTreeFactory, definition: TreeDefinition) -> N
         )
 
 
-def check_element_alone(factory: BehaviorTreeFactory, element: NodeElement, tree_id: str) -> None:
+def check_element_alone(factory: Registry, element: NodeElement, tree_id: str) -> None:
     """Every check of one element, without its children: the load-time checks, then its
     instantiation in a blackboard of its own (ports, literals, scripts, SubTree remapping).
 
@@ -133,12 +133,12 @@ def check_element_alone(factory: BehaviorTreeFactory, element: NodeElement, tree
     info = SubtreeInfo(tree_id, "", builder.blackboard)
     frame = _Frame(element, None, info, "", (tree_id,))
     if element.is_subtree:
-        builder._subtree(frame)
+        builder._subtree(frame, 0)
     else:
         builder._node(frame)
 
 
-def _check_element(factory: BehaviorTreeFactory, element: NodeElement) -> None:
+def _check_element(factory: Registry, element: NodeElement) -> None:
     if element.is_subtree:
         if element.children:
             raise element.error(
@@ -185,10 +185,26 @@ class _Frame:
     prefix: str
     chain: tuple[str, ...]
     depth: int = 1
+    #: The parent's index in the plan's steps, and the index of ``info`` in the tree's scopes.
+    parent_step: int = -1
+    scope: int = 0
+
+
+@dataclass(slots=True)
+class _Made:
+    """How the builder made one node: what its plan step replays."""
+
+    build: NodeBuilder
+    name: str
+    config: NodeConfig
+    registration_id: str
+    entries: list[tuple[str, Any, Callable[[str], object] | None]]
+    conditions: list[tuple[str, Any]]
+    opens: ScopeStep | None = None
 
 
 class _Builder:
-    def __init__(self, factory: BehaviorTreeFactory, blackboard: Blackboard) -> None:
+    def __init__(self, factory: Registry, blackboard: Blackboard) -> None:
         self.factory = factory
         self.enums: Mapping[str, int] = factory.scripting_enums
         self.context = TreeContext(self.enums, factory.halt_timeout)
@@ -197,56 +213,69 @@ class _Builder:
         self.subtrees: list[SubtreeInfo] = []
         self.subtree_paths: set[str] = set()
         self.substitutions = factory.substitution_rules
+        #: The trees expanded, with the SubTree ports read for them: what the plan rests on.
+        self.definitions: dict[str, tuple[TreeDefinition, object]] = {}
 
-    def build(self, tree_id: str) -> Tree:
+    def build(self, tree_id: str) -> tuple[Tree, TreePlan]:
+        """The tree, and the plan that creates it again."""
         definition = self._definition(tree_id, None)
         main = SubtreeInfo(tree_id, "", self.blackboard)
         self.subtrees.append(main)
         root: TreeNode | None = None
         deepest = 0
+        steps: list[NodeStep] = []
         stack = [_Frame(definition.root, None, main, "", (tree_id,))]
         while stack:
             frame = stack.pop()
             deepest = max(deepest, frame.depth)
+            index = len(steps)
             if frame.element.is_subtree:
-                node, children = self._subtree(frame)
+                node, made, children = self._subtree(frame, index)
             else:
-                node = self._node(frame)
+                node, made = self._node(frame)
                 # A leaf substituted for a control or decorator replaces its whole branch.
                 has_children = isinstance(node, (ControlNode, DecoratorNode))
                 children = [
-                    _Frame(child, node, frame.info, frame.prefix, frame.chain, frame.depth + 1)
+                    _Frame(
+                        child,
+                        node,
+                        frame.info,
+                        frame.prefix,
+                        frame.chain,
+                        frame.depth + 1,
+                        index,
+                        frame.scope,
+                    )
                     for child in (frame.element.children if has_children else ())
                 ]
             frame.info.nodes.append(node)
             if frame.parent is None:
                 root = node
+                attach = ROOT
             else:
-                _attach(frame.parent, node)
+                attach = _attach(frame.parent, node)
+            steps.append(_step(frame, node, made, attach))
             stack.extend(reversed(children))
         assert root is not None
-        _ensure_recursion_limit(deepest)
-        self._watch_blackboards()
+        ensure_recursion_limit(deepest)
+        watch_blackboards(self.context, self.blackboard, self.subtrees)
         tree = Tree(root, self.context, self.subtrees)
-        _REGISTRATIONS[tree] = self.factory.registrations()
-        return tree
-
-    def _watch_blackboards(self) -> None:
-        """Writes to the tree's blackboards from outside a tick wake the tree."""
-        seen: set[int] = set()
-        scopes: list[Blackboard | None] = [info.blackboard for info in self.subtrees]
-        parent = self.blackboard.parent
-        while parent is not None:  # an external "global" blackboard above the main one
-            scopes.append(parent)
-            parent = parent.parent
-        for scope in scopes:
-            if scope is not None and id(scope) not in seen:
-                seen.add(id(scope))
-                scope.add_watcher(self.context.on_blackboard_write, _in_scope)
+        registrations = self.factory.registrations()
+        REGISTRATIONS[tree] = registrations
+        plan = TreePlan(
+            tree_id,
+            tuple(steps),
+            deepest,
+            registrations,
+            tuple((key, d, ports) for key, (d, ports) in self.definitions.items()),
+        )
+        return tree, plan
 
     def _definition(self, tree_id: str, element: NodeElement | None) -> TreeDefinition:
         definition = self.factory.tree_definition(tree_id)
-        if definition is None:
+        if definition is not None:
+            self.definitions[tree_id] = (definition, self.factory.subtree_ports(tree_id))
+        else:
             known = self.factory.registered_behavior_trees()
             message = f"Can't find a tree with name: {tree_id}"
             close = difflib.get_close_matches(tree_id, known, n=3, cutoff=0.6)
@@ -258,7 +287,7 @@ class _Builder:
         return definition
 
     # -- ordinary nodes -----------------------------------------------------------------------
-    def _node(self, frame: _Frame) -> TreeNode:
+    def _node(self, frame: _Frame) -> tuple[TreeNode, _Made]:
         element = frame.element
         registration = self.factory.registration(element.node_id)
         if registration is None:
@@ -273,7 +302,8 @@ class _Builder:
         name = element.instance_name
         path = frame.prefix + name + (f"::{uid}" if name == element.node_id else "")
         blackboard = frame.info.blackboard
-        conditions = Conditions()
+        conditions: list[tuple[str, Any]] = []
+        entries: list[tuple[str, Any, Callable[[str], object] | None]] = []
         inputs: dict[str, str] = {}
         outputs: dict[str, str] = {}
         others: dict[str, str] = {}
@@ -284,7 +314,7 @@ class _Builder:
                 continue
             slot = CONDITION_ATTRIBUTES.get(attribute)
             if slot is not None:
-                setattr(conditions, slot, self._script(element, attribute, value))
+                conditions.append((slot, self._script(element, attribute, value)))
                 scripts[attribute] = value
                 continue
             if not is_valid_port_name(attribute):
@@ -297,7 +327,7 @@ class _Builder:
                     f"but not in the provided ports of its registered node type "
                     f"[{manifest.registration_id}]" + _known_ports(manifest.ports)
                 )
-            self._bind_port(element, blackboard, info, value, inputs, outputs, literals)
+            self._bind_port(element, blackboard, info, value, inputs, outputs, literals, entries)
         for info in manifest.ports:
             if info.name in inputs or info.name in outputs:
                 continue
@@ -321,16 +351,19 @@ class _Builder:
         )
         substitute = self._substitute(element, name, element.node_id, path)
         if substitute is None:
-            node = self._construct(element, registration, name, config)
+            build = registration.builder
+            node = construct(element, build, name, config)
             registration_id = manifest.registration_id
             if registration.builtin:
                 _check_required_ports(element, manifest.registration_id, inputs)
         else:
-            node, registration_id = self._construct_substitute(element, substitute, name, config)
+            node, registration_id, build = self._construct_substitute(
+                element, substitute, name, config
+            )
         for port, literal in literals.items():
             node.set_literal(port, literal)
         self._install(node, element, registration_id, conditions)
-        return node
+        return node, _Made(build, name, config, registration_id, entries, conditions)
 
     # -- substitution rules -------------------------------------------------------------------
     def _substitute(
@@ -346,12 +379,16 @@ class _Builder:
         substitute: tuple[str, SubstitutionRule],
         name: str,
         config: NodeConfig,
-    ) -> tuple[TreeNode, str]:
-        """The node a substitution rule builds instead, and its registration ID."""
+    ) -> tuple[TreeNode, str, NodeBuilder]:
+        """The node a substitution rule builds instead, its registration ID and builder."""
         filter_, rule = substitute
         if isinstance(rule, TestNodeConfig):
+
+            def build_test_node(name: str, config: NodeConfig) -> TreeNode:
+                return TestNode(name, config, rule)
+
             try:
-                return TestNode(name, config, rule), "TestNode"
+                return build_test_node(name, config), "TestNode", build_test_node
             except ScriptSyntaxError as exc:
                 raise exc.located(f"{_where(element)}, substitution rule [{filter_}]") from None
             except LogicError as exc:
@@ -377,43 +414,24 @@ class _Builder:
                 filename=element.filename,
                 line=element.line,
             )
-        return self._construct(element, registration, name, config), rule
-
-    def _construct(
-        self,
-        element: NodeElement,
-        registration: NodeRegistration,
-        name: str,
-        config: NodeConfig,
-    ) -> TreeNode:
-        try:
-            node = registration.builder(name, config)
-        except ScriptSyntaxError as exc:
-            raise exc.located(_where(element)) from None
-        except (LogicError, ValueError, TypeError, KeyError) as exc:
-            raise XMLError(
-                f"{element.describe()}: {exc}", filename=element.filename, line=element.line
-            ) from exc
-        if not isinstance(node, TreeNode):
-            raise XMLError(
-                f"{element.describe()}: the builder of [{element.node_id}] returned {node!r}, "
-                "not a TreeNode",
-                filename=element.filename,
-                line=element.line,
-            )
-        return node
+        build = registration.builder
+        return construct(element, build, name, config), rule, build
 
     def _install(
         self,
         node: TreeNode,
         element: NodeElement,
         registration_id: str,
-        conditions: Conditions,
+        scripts: list[tuple[str, Any]],
     ) -> None:
         node.registration_id = registration_id
         node._element = element
         node._context = self.context
-        node._conditions = conditions if conditions.has_any() else None
+        if scripts:
+            conditions = Conditions()
+            for slot, script in scripts:
+                setattr(conditions, slot, script)
+            node._conditions = conditions
 
     def _script(self, element: NodeElement, attribute: str, code: str) -> Any:
         try:
@@ -433,6 +451,7 @@ class _Builder:
         inputs: dict[str, str],
         outputs: dict[str, str],
         literals: dict[str, object],
+        entries: list[tuple[str, Any, Callable[[str], object] | None]],
     ) -> None:
         direction = info.direction
         if direction is not PortDirection.OUTPUT:
@@ -447,38 +466,28 @@ class _Builder:
             if converter_for(target) is None:
                 raise PortError(
                     f'{_where(element)}: The port with name "{info.name}" and value "{value}" '
-                    f"can not be converted to {_type_name(target)}: no string converter for "
+                    f"can not be converted to {type_name(target)}: no string converter for "
                     "this type. Register one with aiobt.register_converter("
-                    f"{_type_name(target)}, parse), or pass the value through the blackboard"
+                    f"{type_name(target)}, parse), or pass the value through the blackboard"
                 )
             try:
                 converted = convert_from_string(value, target, self.enums)
             except ValueError as exc:
                 raise PortError(
                     f'{_where(element)}: The port with name "{info.name}" and value "{value}" '
-                    f"can not be converted to {_type_name(target)} ({exc})"
+                    f"can not be converted to {type_name(target)} ({exc})"
                 ) from None
             if direction is not PortDirection.OUTPUT:
                 literals[info.name] = converted
             return
-        entry = blackboard.get_entry(key)
-        if entry is None:
-            blackboard.create_entry(key, target, converter_for(target) if target else None)
-            return
-        if (
-            target is not None
-            and entry.type is not None
-            and entry.type is not target
-            and entry.type is not str
-        ):
-            raise PortError(
-                f"{_where(element)}: The creation of the tree failed because the port [{key}] "
-                f"was initially created with type [{_type_name(entry.type)}] and, later type "
-                f"[{_type_name(target)}] was used somewhere else."
-            )
+        converter = converter_for(target) if target else None
+        entries.append((key, target, converter))
+        declare_entry(element, blackboard, key, target, converter)
 
     # -- subtrees -----------------------------------------------------------------------------
-    def _subtree(self, frame: _Frame) -> tuple[TreeNode, list[_Frame]]:
+    def _subtree(self, frame: _Frame, index: int) -> tuple[TreeNode, _Made, list[_Frame]]:
+        """The SubTree node of ``frame`` (step ``index`` of the plan), how it was made, and
+        the frame of its tree's root (none when a substitution rule replaced it)."""
         element = frame.element
         subtree_id = element.subtree_id or ""
         if subtree_id in frame.chain:
@@ -497,7 +506,7 @@ class _Builder:
         node_path = frame.prefix + name + (f"::{uid}" if name == subtree_id else "")
         substituted = self._substituted_subtree(frame, name, node_path, uid)
         if substituted is not None:
-            return substituted, []
+            return (*substituted, [])
         definition = self._definition(subtree_id, element)
         if path in self.subtree_paths:
             raise element.error(
@@ -507,7 +516,8 @@ class _Builder:
         self.subtree_paths.add(path)
         parent_bb = frame.info.blackboard
         child_bb = Blackboard.create(parent_bb)
-        conditions = Conditions()
+        conditions: list[tuple[str, Any]] = []
+        operations: list[tuple[bool, str, object]] = []
         scripts: dict[str, str] = {}
         autoremap = False
         #: The port attributes as written: BT.CPP keeps them as the node's input ports.
@@ -517,7 +527,7 @@ class _Builder:
                 continue
             slot = CONDITION_ATTRIBUTES.get(attribute)
             if slot is not None:
-                setattr(conditions, slot, self._script(element, attribute, value))
+                conditions.append((slot, self._script(element, attribute, value)))
                 scripts[attribute] = value
             elif attribute == _AUTOREMAP:
                 flag = _TRUE_WORDS.get(value.strip())
@@ -526,13 +536,13 @@ class _Builder:
                 autoremap = flag
             elif is_valid_port_name(attribute):
                 given[attribute] = value
-                self._remap(element, child_bb, attribute, value)
+                operations.append(self._remap(element, child_bb, attribute, value))
         for port in self.factory.subtree_ports(subtree_id).values():
             if port.name in given:
                 continue
             if port.default is not None:
                 if not autoremap:
-                    self._remap(element, child_bb, port.name, port.default)
+                    operations.append(self._remap(element, child_bb, port.name, port.default))
             elif not autoremap:
                 raise element.error(
                     f'In the <TreeNodesModel> the <Subtree ID="{subtree_id}"> is defining a '
@@ -547,31 +557,43 @@ class _Builder:
             uid=uid,
             conditions=scripts,
         )
-        node = SubTreeNode(name, config, subtree_id)
+
+        def build(name: str, config: NodeConfig, subtree_id: str = subtree_id) -> TreeNode:
+            return SubTreeNode(name, config, subtree_id)
+
+        node = build(name, config)
         self._install(node, element, "SubTree", conditions)
         info = SubtreeInfo(subtree_id, path, child_bb)
         self.subtrees.append(info)
         child = _Frame(
-            definition.root, node, info, path + "/", (*frame.chain, subtree_id), frame.depth + 1
+            definition.root,
+            node,
+            info,
+            path + "/",
+            (*frame.chain, subtree_id),
+            frame.depth + 1,
+            index,
+            len(self.subtrees) - 1,
         )
-        return node, [child]
+        opens = ScopeStep(subtree_id, path, tuple(operations), autoremap)
+        return node, _Made(build, name, config, "SubTree", [], conditions, opens), [child]
 
     def _substituted_subtree(
         self, frame: _Frame, name: str, node_path: str, uid: int
-    ) -> TreeNode | None:
+    ) -> tuple[TreeNode, _Made] | None:
         """The node a substitution rule builds in place of a SubTree (which is then not
         expanded), or ``None``."""
         element = frame.element
         substitute = self._substitute(element, name, "SubTree", node_path)
         if substitute is None:
             return None
-        conditions = Conditions()
+        conditions: list[tuple[str, Any]] = []
         scripts: dict[str, str] = {}
         ports: dict[str, str] = {}
         for attribute, value in element.attributes:
             slot = CONDITION_ATTRIBUTES.get(attribute)
             if slot is not None:
-                setattr(conditions, slot, self._script(element, attribute, value))
+                conditions.append((slot, self._script(element, attribute, value)))
                 scripts[attribute] = value
             elif is_valid_port_name(attribute):
                 ports[attribute] = value
@@ -583,22 +605,27 @@ class _Builder:
             uid=uid,
             conditions=scripts,
         )
-        node, registration_id = self._construct_substitute(element, substitute, name, config)
+        node, registration_id, build = self._construct_substitute(element, substitute, name, config)
         self._install(node, element, registration_id, conditions)
-        return node
+        return node, _Made(build, name, config, registration_id, [], conditions)
 
     @staticmethod
-    def _remap(element: NodeElement, child_bb: Blackboard, port: str, value: str) -> None:
+    def _remap(
+        element: NodeElement, child_bb: Blackboard, port: str, value: str
+    ) -> tuple[bool, str, object]:
+        """Remap or store one SubTree port; what the plan replays (see ``ScopeStep``)."""
         key = blackboard_key(port, value)
         if key is not None:
             child_bb.add_subtree_remapping(port, key)
-            return
+            return True, port, key
         # BT.CPP 4.10 types SubTree literals: "41" -> int, "4.5" -> float, "1;2" -> string.
         try:
             number = parse_number_literal(value)
         except ValueError as exc:
             raise element.error(f"{element.describe()} port [{port}]: {exc}") from None
-        child_bb.create_local_entry(port, value if number is None else number)
+        literal = value if number is None else number
+        child_bb.create_local_entry(port, literal)
+        return False, port, literal
 
 
 def _check_required_ports(
@@ -615,40 +642,40 @@ def _check_required_ports(
             )
 
 
-def _ensure_recursion_limit(depth: int) -> None:
-    """Ticks and halts recurse through the tree (a few frames per level), as in BT.CPP.
-
-    Raise Python's recursion limit when a deep tree needs it, so that such a tree runs
-    instead of failing with a RecursionError mid-tick; refuse trees deeper than
-    ``MAX_TREE_DEPTH`` at creation time with a clear limit.
-    """
-    if depth > MAX_TREE_DEPTH:
-        raise LogicError(
-            f"the tree is {depth} levels deep (SubTrees included); aiobt supports at most "
-            f"{MAX_TREE_DEPTH} levels"
-        )
-    needed = depth * _FRAMES_PER_LEVEL + _FRAME_MARGIN
-    if sys.getrecursionlimit() < needed:
-        sys.setrecursionlimit(needed)
-
-
-def _in_scope(context: TreeContext) -> bool:
-    """Whether the tree of ``context`` is running (its scope is open): the blackboard then
-    refuses writes from threads without an event loop."""
-    return context.task_group is not None
-
-
-def _attach(parent: TreeNode, child: TreeNode) -> None:
+def _attach(parent: TreeNode, child: TreeNode) -> int:
+    """Make ``child`` a child of ``parent``; how (``ADD_CHILD``, ``SET_CHILD``)."""
     if isinstance(parent, ControlNode):
         parent.add_child(child)
-    elif isinstance(parent, DecoratorNode):
+        return ADD_CHILD
+    if isinstance(parent, DecoratorNode):
         parent.set_child(child)
-    else:
-        raise LogicError(f"node '{parent.full_path}' cannot have children")
+        return SET_CHILD
+    raise LogicError(f"node '{parent.full_path}' cannot have children")
 
 
-def _type_name(target: Any) -> str:
-    return getattr(target, "__name__", None) or str(target)
+def _step(frame: _Frame, node: TreeNode, made: _Made, attach: int) -> NodeStep:
+    """The plan's record of ``node``, built from ``frame`` as ``made`` says."""
+    config = made.config
+    return NodeStep(
+        frame.parent_step,
+        attach,
+        frame.scope,
+        made.build,
+        made.name,
+        frame.element,
+        made.registration_id,
+        config.path,
+        config.uid,
+        config.input_ports,
+        config.output_ports,
+        config.other_attributes,
+        config.manifest_ports,
+        config.conditions,
+        node._resolved_ports(),
+        tuple(made.entries),
+        tuple(made.conditions),
+        made.opens,
+    )
 
 
 def _known_ports(ports: tuple[PortInfo, ...]) -> str:
@@ -658,8 +685,9 @@ def _known_ports(ports: tuple[PortInfo, ...]) -> str:
 
 
 def build_tree(
-    factory: BehaviorTreeFactory, tree_id: str, blackboard: Blackboard | None = None
-) -> Tree:
-    """Instantiate the registered tree ``tree_id`` with ``blackboard`` as its root scope."""
+    factory: Registry, tree_id: str, blackboard: Blackboard | None = None
+) -> tuple[Tree, TreePlan]:
+    """Instantiate the registered tree ``tree_id`` with ``blackboard`` as its root scope, and
+    the plan that instantiates it again (:func:`aiobt.xml.plan.instantiate`)."""
     bb = blackboard if blackboard is not None else Blackboard.create()
     return _Builder(factory, bb).build(tree_id)

@@ -1,0 +1,281 @@
+"""A tree plan: what creating a tree found out, kept so that the next tree of the same
+definition is only a matter of building node objects.
+
+The builder (:mod:`aiobt.xml.builder`) records a plan while it creates a tree: for each node,
+in creation order, the registration's builder, its name, path and uid, its ports as checked
+and converted, its compiled scripts, the blackboard entries its ports declare, and, for a
+SubTree, the scope it opens with its remappings. :func:`instantiate` replays it: no XML, no
+port or script checks, no script compiling. What depends on the caller's blackboard is done
+again: an entry a port declares is checked against an existing entry of another type, with
+the builder's message.
+
+A plan holds no node, blackboard or tree: the trees created from it share only immutable
+data (the dicts of their configs and resolved ports, which nodes read and never change).
+Whether a plan still describes the registered tree is the factory's business (it keys and
+invalidates them, see ``BehaviorTreeFactory.create_tree``).
+"""
+
+from __future__ import annotations
+
+__all__ = ("NodeStep", "ScopeStep", "TreePlan", "construct", "declare_entry", "instantiate")
+
+import sys
+import weakref
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Final
+
+from .._context import TreeContext
+from ..blackboard import Blackboard
+from ..errors import LogicError, PortError, ScriptSyntaxError, XMLError
+from ..nodes.tree_node import Conditions, NodeConfig, ResolvedPorts, TreeNode
+from ..ports import PortsList
+from ..tree import SubtreeInfo, Tree
+from .model import NodeElement, TreeDefinition
+
+if TYPE_CHECKING:
+    from .._registry import NodeBuilder, NodeRegistration
+
+#: The deepest tree (levels, SubTrees included) the builder accepts.
+MAX_TREE_DEPTH: Final = 5000
+#: Python frames one level of a tick or halt takes (execute_tick, tick, halt_node...), and the
+#: headroom left for the caller's own frames and the nodes' code.
+_FRAMES_PER_LEVEL: Final = 4
+_FRAME_MARGIN: Final = 500
+
+#: How a node joins its parent: it is the root, a control's child, a decorator's child.
+ROOT: Final = 0
+ADD_CHILD: Final = 1
+SET_CHILD: Final = 2
+
+#: The factory's registrations when each tree was created (BT.CPP ``Tree::manifests``), kept
+#: beside the tree: the node models written with it (``write_tree_to_xml``).
+REGISTRATIONS: weakref.WeakKeyDictionary[Tree, Mapping[str, NodeRegistration]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+@dataclass(frozen=True, slots=True)
+class ScopeStep:
+    """The blackboard scope a SubTree opens for its tree.
+
+    Attributes:
+        tree_id: the ``<BehaviorTree>`` it instantiates.
+        instance_path: its instance's path (``SubtreeInfo.instance_name``).
+        operations: in the builder's order, ``(True, port, key)``: the port refers to
+            ``key`` in the parent scope; ``(False, port, value)``: a literal port, stored in
+            the scope itself.
+        autoremap: ``_autoremap``.
+    """
+
+    tree_id: str
+    instance_path: str
+    operations: tuple[tuple[bool, str, object], ...]
+    autoremap: bool
+
+
+@dataclass(frozen=True, slots=True)
+class NodeStep:
+    """One node of a plan, in creation order (depth-first, children in document order).
+
+    Attributes:
+        parent: the index of the parent's step (-1 for the root).
+        attach: ``ROOT``, ``ADD_CHILD`` or ``SET_CHILD``.
+        scope: the index of the scope (``Tree.subtrees``) the node lives in.
+        build: what builds it: ``build(name, config)``.
+        entries: ``(key, type, converter)`` of the entries its ports declare, in order.
+        conditions: ``(Conditions slot, compiled script)`` of its pre/post conditions.
+        opens: for an expanded SubTree, the scope its tree lives in (the next scope).
+    """
+
+    parent: int
+    attach: int
+    scope: int
+    build: NodeBuilder
+    name: str
+    element: NodeElement
+    registration_id: str
+    path: str
+    uid: int
+    input_ports: dict[str, str]
+    output_ports: dict[str, str]
+    other_attributes: dict[str, str]
+    manifest_ports: PortsList | None
+    scripts: dict[str, str]
+    resolved_ports: ResolvedPorts | None
+    entries: tuple[tuple[str, Any, Callable[[str], object] | None], ...]
+    conditions: tuple[tuple[str, Any], ...]
+    opens: ScopeStep | None
+
+
+@dataclass(frozen=True, slots=True)
+class TreePlan:
+    """Everything :func:`instantiate` needs to create one registered tree again.
+
+    Attributes:
+        tree_id: the main tree's ID.
+        steps: the nodes, in creation order.
+        depth: the tree's depth, SubTrees included.
+        registrations: the registrations the tree was made with (``registrations_of``).
+        definitions: ``(tree_id, definition, SubTree ports)`` of every tree it expanded, as
+            the registry returned them: the plan holds while the registry returns the same.
+    """
+
+    tree_id: str
+    steps: tuple[NodeStep, ...]
+    depth: int
+    registrations: Mapping[str, NodeRegistration]
+    definitions: tuple[tuple[str, TreeDefinition, object], ...]
+
+    @property
+    def size(self) -> int:
+        """Its number of nodes."""
+        return len(self.steps)
+
+
+def instantiate(
+    plan: TreePlan, blackboard: Blackboard, enums: Mapping[str, int], halt_timeout: float
+) -> Tree:
+    """A new tree from ``plan``, with ``blackboard`` as its root scope."""
+    context = TreeContext(enums, halt_timeout)
+    infos = [SubtreeInfo(plan.tree_id, "", blackboard)]
+    nodes: list[TreeNode] = []
+    append = nodes.append
+    shared = NodeConfig.shared
+    for step in plan.steps:
+        info = infos[step.scope]
+        scope = info.blackboard
+        for key, target, converter in step.entries:
+            declare_entry(step.element, scope, key, target, converter)
+        config = shared(
+            scope,
+            step.input_ports,
+            step.output_ports,
+            enums,
+            step.path,
+            step.uid,
+            step.other_attributes,
+            step.manifest_ports,
+            step.scripts,
+            step.resolved_ports,
+        )
+        node = construct(step.element, step.build, step.name, config)
+        node.registration_id = step.registration_id
+        node._element = step.element
+        node._context = context
+        if step.conditions:
+            conditions = Conditions()
+            for slot, script in step.conditions:
+                setattr(conditions, slot, script)
+            node._conditions = conditions
+        info.nodes.append(node)
+        if step.attach == ADD_CHILD:
+            nodes[step.parent].add_child(node)  # type: ignore[attr-defined]
+        elif step.attach == SET_CHILD:
+            nodes[step.parent].set_child(node)  # type: ignore[attr-defined]
+        append(node)
+        opens = step.opens
+        if opens is not None:
+            child = Blackboard.create(scope)
+            for remap, port, value in opens.operations:
+                if remap:
+                    child.add_subtree_remapping(port, value)  # type: ignore[arg-type]
+                else:
+                    child.create_local_entry(port, value)
+            child.enable_autoremap(opens.autoremap)
+            infos.append(SubtreeInfo(opens.tree_id, opens.instance_path, child))
+    ensure_recursion_limit(plan.depth)
+    watch_blackboards(context, blackboard, infos)
+    tree = Tree(nodes[0], context, infos)
+    REGISTRATIONS[tree] = plan.registrations
+    return tree
+
+
+def construct(element: NodeElement, build: NodeBuilder, name: str, config: NodeConfig) -> TreeNode:
+    """``build(name, config)``, its errors located at ``element``."""
+    try:
+        node = build(name, config)
+    except ScriptSyntaxError as exc:
+        raise exc.located(f"{element.location}, {element.describe()}") from None
+    except (LogicError, ValueError, TypeError, KeyError) as exc:
+        raise XMLError(
+            f"{element.describe()}: {exc}", filename=element.filename, line=element.line
+        ) from exc
+    if not isinstance(node, TreeNode):
+        raise XMLError(
+            f"{element.describe()}: the builder of [{element.node_id}] returned {node!r}, "
+            "not a TreeNode",
+            filename=element.filename,
+            line=element.line,
+        )
+    return node
+
+
+def declare_entry(
+    element: NodeElement,
+    blackboard: Blackboard,
+    key: str,
+    target: Any,
+    converter: Callable[[str], object] | None,
+) -> None:
+    """Declare the entry a port ``{key}`` of type ``target`` refers to, or check that the
+    existing entry has no other type."""
+    entry = blackboard.get_entry(key)
+    if entry is None:
+        blackboard.create_entry(key, target, converter)
+        return
+    if (
+        target is not None
+        and entry.type is not None
+        and entry.type is not target
+        and entry.type is not str
+    ):
+        raise PortError(
+            f"{element.location}, {element.describe()}: The creation of the tree failed "
+            f"because the port [{key}] was initially created with type "
+            f"[{type_name(entry.type)}] and, later type [{type_name(target)}] was used "
+            "somewhere else."
+        )
+
+
+def type_name(target: Any) -> str:
+    return getattr(target, "__name__", None) or str(target)
+
+
+def ensure_recursion_limit(depth: int) -> None:
+    """Ticks and halts recurse through the tree (a few frames per level), as in BT.CPP.
+
+    Raise Python's recursion limit when a deep tree needs it, so that such a tree runs
+    instead of failing with a RecursionError mid-tick; refuse trees deeper than
+    ``MAX_TREE_DEPTH`` at creation time with a clear limit.
+    """
+    if depth > MAX_TREE_DEPTH:
+        raise LogicError(
+            f"the tree is {depth} levels deep (SubTrees included); aiobt supports at most "
+            f"{MAX_TREE_DEPTH} levels"
+        )
+    needed = depth * _FRAMES_PER_LEVEL + _FRAME_MARGIN
+    if sys.getrecursionlimit() < needed:
+        sys.setrecursionlimit(needed)
+
+
+def watch_blackboards(
+    context: TreeContext, blackboard: Blackboard, infos: list[SubtreeInfo]
+) -> None:
+    """Writes to the tree's blackboards from outside a tick wake the tree."""
+    seen: set[int] = set()
+    scopes: list[Blackboard | None] = [info.blackboard for info in infos]
+    parent = blackboard.parent
+    while parent is not None:  # an external "global" blackboard above the main one
+        scopes.append(parent)
+        parent = parent.parent
+    for scope in scopes:
+        if scope is not None and id(scope) not in seen:
+            seen.add(id(scope))
+            scope.add_watcher(context.on_blackboard_write, _in_scope)
+
+
+def _in_scope(context: TreeContext) -> bool:
+    """Whether the tree of ``context`` is running (its scope is open): the blackboard then
+    refuses writes from threads without an event loop."""
+    return context.task_group is not None

@@ -1,0 +1,224 @@
+"""Cost of creating trees in aiobt and BT.CPP (behaviortreepy), in one run.
+
+Rows:
+  create_tree/49      ``create_tree()`` of a registered 49-node tree: a mission over four
+                      SubTrees (two instances of one, with remapped ports), Scripts,
+                      ``_skipIf``/``_successIf``/``_while`` pre-conditions and ``_post``/
+                      ``_onSuccess`` post-conditions, decorators and a TreeNodesModel;
+                      repeated, best of several rounds.
+  from_text/10k       ``create_tree_from_text()`` of a 10,000-node tree, a text never seen
+                      before (every round's text differs by a comment): parse, check, build.
+  from_text/10k/seen  the same text again (aiobt keeps its parsed document and the tree's
+                      plan; BT.CPP parses it again, as it always does).
+
+The leaves are built-in nodes and Python actions without ports (behaviortreepy registers
+Python actions without ports), the same in both engines. Prints µs per tree and the ratios;
+``--json PATH`` writes the rows as a JSON list of ``{"name", "aiobt", "peer", "peer_name",
+"unit", "ratio"}`` (``peer`` and ``ratio`` are null without behaviortreepy).
+
+Run: ``python benchmarks/bench_create.py [--json rows.json]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import time
+from collections.abc import Callable
+from typing import Any
+
+import aiobt
+
+ROUNDS = 7  # best of ROUNDS
+PEER_NAME = "BT.CPP 4.8.2"
+
+MISSION = """<root BTCPP_format="4" main_tree_to_execute="Mission">
+  <BehaviorTree ID="Mission">
+    <Sequence name="mission">
+      <Script code="battery := 100; attempts := 0; state := 'start'"/>
+      <SetBlackboard output_key="home" value="dock"/>
+      <SubTree ID="GoTo" name="to_pick" target="{pick}" speed="0.5"/>
+      <SubTree ID="Pick" object="{item}" _skipIf="battery &lt; 10"/>
+      <SubTree ID="GoTo" name="to_drop" target="{drop}" speed="1.0"/>
+      <Fallback name="place">
+        <Sequence _successIf="state == 'placed'">
+          <Check _skipIf="attempts &gt; 3"/>
+          <Act _post="state := 'placed'"/>
+        </Sequence>
+        <ForceSuccess><Act _onSuccess="attempts += 1"/></ForceSuccess>
+      </Fallback>
+      <SubTree ID="Report" _autoremap="true"/>
+      <Precondition if="battery &gt; 5" else="FAILURE"><Act/></Precondition>
+      <Script code="state := 'done'" _skipIf="state == 'done'"/>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="GoTo">
+    <Sequence>
+      <Script code="goal := target; tries := 0"/>
+      <RetryUntilSuccessful num_attempts="3">
+        <Fallback>
+          <Check _skipIf="speed &gt; 2.0"/>
+          <Sequence>
+            <Act _post="tries += 1"/>
+            <Inverter><Check/></Inverter>
+          </Sequence>
+        </Fallback>
+      </RetryUntilSuccessful>
+      <Act _while="tries &lt; 5" _onSuccess="at := goal"/>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="Pick">
+    <Sequence>
+      <Check _skipIf="object == ''"/>
+      <Repeat num_cycles="2"><Act _post="grips := 1"/></Repeat>
+      <Fallback>
+        <Check/>
+        <Act/>
+      </Fallback>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="Report">
+    <Sequence>
+      <Script code="report := state + ' at ' + home"/>
+      <Act _skipIf="battery &gt; 50"/>
+      <Fallback><Check _skipIf="report == ''"/><Act _post="reported := true"/></Fallback>
+    </Sequence>
+  </BehaviorTree>
+  <TreeNodesModel>
+    <SubTree ID="GoTo">
+      <input_port name="target"/>
+      <input_port name="speed" default="0.3"/>
+    </SubTree>
+    <SubTree ID="Pick"><input_port name="object"/></SubTree>
+  </TreeNodesModel>
+</root>"""
+MISSION_NODES = 49
+
+
+def _big_text(nodes: int, tag: str = "") -> str:
+    """A tree of ``nodes`` nodes: a Sequence of Sequences of 99 leaves, some with scripts."""
+    groups = (nodes - 1) // 100
+    leaves = ("<AlwaysSuccess/>" * 9 + '<Act _skipIf="false"/>') * 9 + "<AlwaysSuccess/>" * 9
+    body = "".join(f"<Sequence>{leaves}</Sequence>" for _ in range(groups))
+    return (
+        f'<root BTCPP_format="4"><!-- {tag} --><BehaviorTree ID="Big"><Sequence>{body}'
+        "</Sequence></BehaviorTree></root>"
+    )
+
+
+BIG_NODES = 10_000 + 1  # 100 groups of (1 + 99) nodes, and the root
+
+
+def _best(run: Callable[[], object], rounds: int = ROUNDS, repeat: int = 1) -> float:
+    """Best µs of one call of ``run`` over ``rounds`` rounds of ``repeat`` calls."""
+    best = float("inf")
+    gc.collect()
+    for _ in range(rounds):
+        start = time.perf_counter()
+        for _ in range(repeat):
+            run()
+        best = min(best, (time.perf_counter() - start) / repeat)
+    return best * 1e6
+
+
+def _repeat_for(run: Callable[[], object], seconds: float) -> int:
+    start = time.perf_counter()
+    run()
+    return max(1, int(seconds / max(time.perf_counter() - start, 1e-9)))
+
+
+# -- aiobt --------------------------------------------------------------------------------------
+def _aiobt_factory() -> aiobt.BehaviorTreeFactory:
+    factory = aiobt.BehaviorTreeFactory()
+    factory.register_simple_action("Act", lambda node: aiobt.NodeStatus.SUCCESS)
+    factory.register_simple_condition("Check", lambda node: aiobt.NodeStatus.SUCCESS)
+    return factory
+
+
+def bench_aiobt() -> dict[str, float]:
+    factory = _aiobt_factory()
+    factory.register_behavior_tree_from_text(MISSION)
+    assert sum(1 for _ in factory.create_tree().iter_nodes()) == MISSION_NODES
+    create = factory.create_tree
+    rows = {"create_tree/49": _best(create, repeat=_repeat_for(create, 0.1))}
+    counter = iter(range(10**9))
+    rows["from_text/10k"] = _best(
+        lambda: _aiobt_factory().create_tree_from_text(_big_text(BIG_NODES, str(next(counter))))
+    )
+    seen = _big_text(BIG_NODES, "seen")
+    factory = _aiobt_factory()
+    assert sum(1 for _ in factory.create_tree_from_text(seen).iter_nodes()) == BIG_NODES
+    rows["from_text/10k/seen"] = _best(lambda: factory.create_tree_from_text(seen))
+    return rows
+
+
+# -- BT.CPP -------------------------------------------------------------------------------------
+def _btcpp_factory() -> Any:
+    import behaviortreepy as bt
+
+    factory = bt.BehaviorTreeFactory()
+    success = bt.NodeStatus.SUCCESS
+    factory.register_simple_action("Act", lambda node: success)
+    factory.register_simple_condition("Check", lambda node: success)
+    return factory
+
+
+def bench_btcpp() -> dict[str, float] | None:
+    try:
+        factory = _btcpp_factory()
+    except ImportError:
+        return None
+    factory.register_behavior_tree_from_text(MISSION)
+
+    def create() -> Any:
+        return factory.create_tree("Mission")
+
+    rows = {"create_tree/49": _best(create, repeat=_repeat_for(create, 0.1))}
+    counter = iter(range(10**9))
+    rows["from_text/10k"] = _best(
+        lambda: _btcpp_factory().create_tree_from_text(_big_text(BIG_NODES, str(next(counter))))
+    )
+    seen = _big_text(BIG_NODES, "seen")
+    factory = _btcpp_factory()
+    factory.create_tree_from_text(seen)
+    rows["from_text/10k/seen"] = _best(lambda: factory.create_tree_from_text(seen))
+    return rows
+
+
+def rows(ours: dict[str, float], theirs: dict[str, float] | None) -> list[dict[str, Any]]:
+    """The JSON rows: one per measurement, the peer's figure null when it is missing."""
+    result = []
+    for name, value in ours.items():
+        peer = theirs.get(name) if theirs is not None else None
+        result.append(
+            {
+                "name": name,
+                "aiobt": value,
+                "peer": peer,
+                "peer_name": PEER_NAME,
+                "unit": "µs",
+                "ratio": value / peer if peer else None,
+            }
+        )
+    return result
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", metavar="PATH", help="write the rows as JSON to PATH")
+    args = parser.parse_args()
+    table = rows(bench_aiobt(), bench_btcpp())
+    print("µs per tree (lower is better); ratio = aiobt / BT.CPP")
+    print(f"{'row':<20} {'aiobt':>10} {'BT.CPP':>10} {'ratio':>7}")
+    for row in table:
+        peer = "n/a" if row["peer"] is None else f"{row['peer']:10.1f}"
+        ratio = "n/a" if row["ratio"] is None else f"{row['ratio']:7.2f}"
+        print(f"{row['name']:<20} {row['aiobt']:10.1f} {peer:>10} {ratio:>7}")
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as stream:
+            json.dump(table, stream, indent=2)
+
+
+if __name__ == "__main__":
+    main()
