@@ -110,16 +110,20 @@ def _big_text(nodes: int, tag: str = "") -> str:
 BIG_NODES = 10_000 + 1  # 100 groups of (1 + 99) nodes, and the root
 
 
-def _best(run: Callable[[], object], rounds: int = ROUNDS, repeat: int = 1) -> float:
-    """Best µs of one call of ``run`` over ``rounds`` rounds of ``repeat`` calls."""
-    best = float("inf")
+def _best(runs: dict[str, Callable[[], object]], rounds: int = ROUNDS) -> dict[str, float]:
+    """Best µs of one call of each run over ``rounds`` rounds, the runs taking turns in each
+    round (the machine's load then weighs on both engines alike). A run that lasts less
+    than 0.05 s is repeated within a round."""
+    repeat = {name: _repeat_for(run, 0.05) for name, run in runs.items()}
+    best = dict.fromkeys(runs, float("inf"))
     gc.collect()
     for _ in range(rounds):
-        start = time.perf_counter()
-        for _ in range(repeat):
-            run()
-        best = min(best, (time.perf_counter() - start) / repeat)
-    return best * 1e6
+        for name, run in runs.items():
+            start = time.perf_counter()
+            for _ in range(repeat[name]):
+                run()
+            best[name] = min(best[name], (time.perf_counter() - start) / repeat[name])
+    return {name: seconds * 1e6 for name, seconds in best.items()}
 
 
 def _repeat_for(run: Callable[[], object], seconds: float) -> int:
@@ -128,7 +132,40 @@ def _repeat_for(run: Callable[[], object], seconds: float) -> int:
     return max(1, int(seconds / max(time.perf_counter() - start, 1e-9)))
 
 
-# -- aiobt --------------------------------------------------------------------------------------
+class _Engine:
+    """The rows of one engine: ``factory()`` makes a factory with the leaves registered;
+    ``count(tree)`` is the number of nodes of a tree, where the engine tells."""
+
+    def __init__(self, factory: Callable[[], Any], count: Callable[[Any], int] | None) -> None:
+        self.factory = factory
+        self.count = count
+
+    def row(self, name: str) -> Callable[[], object]:
+        """The run of row ``name``, set up (each row alone: the trees of one row do not
+        weigh on the garbage collections of another)."""
+        if name == "create_tree/49":
+            mission = self.factory()
+            mission.register_behavior_tree_from_text(MISSION)
+            self._check(mission.create_tree("Mission"), MISSION_NODES)
+            return lambda: mission.create_tree("Mission")
+        if name == "from_text/10k":
+            counter = iter(range(10**9))
+            return lambda: self.factory().create_tree_from_text(
+                _big_text(BIG_NODES, str(next(counter)))
+            )
+        seen_text = _big_text(BIG_NODES, "seen")
+        seen = self.factory()
+        self._check(seen.create_tree_from_text(seen_text), BIG_NODES)
+        return lambda: seen.create_tree_from_text(seen_text)
+
+    def _check(self, tree: Any, nodes: int) -> None:
+        if self.count is not None:
+            assert self.count(tree) == nodes
+
+
+ROWS = ("create_tree/49", "from_text/10k", "from_text/10k/seen")
+
+
 def _aiobt_factory() -> aiobt.BehaviorTreeFactory:
     factory = aiobt.BehaviorTreeFactory()
     factory.register_simple_action("Act", lambda node: aiobt.NodeStatus.SUCCESS)
@@ -136,24 +173,6 @@ def _aiobt_factory() -> aiobt.BehaviorTreeFactory:
     return factory
 
 
-def bench_aiobt() -> dict[str, float]:
-    factory = _aiobt_factory()
-    factory.register_behavior_tree_from_text(MISSION)
-    assert sum(1 for _ in factory.create_tree().iter_nodes()) == MISSION_NODES
-    create = factory.create_tree
-    rows = {"create_tree/49": _best(create, repeat=_repeat_for(create, 0.1))}
-    counter = iter(range(10**9))
-    rows["from_text/10k"] = _best(
-        lambda: _aiobt_factory().create_tree_from_text(_big_text(BIG_NODES, str(next(counter))))
-    )
-    seen = _big_text(BIG_NODES, "seen")
-    factory = _aiobt_factory()
-    assert sum(1 for _ in factory.create_tree_from_text(seen).iter_nodes()) == BIG_NODES
-    rows["from_text/10k/seen"] = _best(lambda: factory.create_tree_from_text(seen))
-    return rows
-
-
-# -- BT.CPP -------------------------------------------------------------------------------------
 def _btcpp_factory() -> Any:
     import behaviortreepy as bt
 
@@ -164,26 +183,20 @@ def _btcpp_factory() -> Any:
     return factory
 
 
-def bench_btcpp() -> dict[str, float] | None:
+def measure() -> tuple[dict[str, float], dict[str, float] | None]:
+    """µs per row of aiobt, and of BT.CPP (None without behaviortreepy), in one run."""
+    ours = _Engine(_aiobt_factory, lambda tree: sum(1 for _ in tree.iter_nodes()))
     try:
-        factory = _btcpp_factory()
+        _btcpp_factory()
     except ImportError:
-        return None
-    factory.register_behavior_tree_from_text(MISSION)
-
-    def create() -> Any:
-        return factory.create_tree("Mission")
-
-    rows = {"create_tree/49": _best(create, repeat=_repeat_for(create, 0.1))}
-    counter = iter(range(10**9))
-    rows["from_text/10k"] = _best(
-        lambda: _btcpp_factory().create_tree_from_text(_big_text(BIG_NODES, str(next(counter))))
-    )
-    seen = _big_text(BIG_NODES, "seen")
-    factory = _btcpp_factory()
-    factory.create_tree_from_text(seen)
-    rows["from_text/10k/seen"] = _best(lambda: factory.create_tree_from_text(seen))
-    return rows
+        return {name: _best({name: ours.row(name)})[name] for name in ROWS}, None
+    theirs = _Engine(_btcpp_factory, None)
+    mine: dict[str, float] = {}
+    peer: dict[str, float] = {}
+    for name in ROWS:
+        best = _best({"aiobt": ours.row(name), "peer": theirs.row(name)})
+        mine[name], peer[name] = best["aiobt"], best["peer"]
+    return mine, peer
 
 
 def rows(ours: dict[str, float], theirs: dict[str, float] | None) -> list[dict[str, Any]]:
@@ -208,7 +221,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", metavar="PATH", help="write the rows as JSON to PATH")
     args = parser.parse_args()
-    table = rows(bench_aiobt(), bench_btcpp())
+    table = rows(*measure())
     print("µs per tree (lower is better); ratio = aiobt / BT.CPP")
     print(f"{'row':<20} {'aiobt':>10} {'BT.CPP':>10} {'ratio':>7}")
     for row in table:

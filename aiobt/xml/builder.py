@@ -43,6 +43,7 @@ from ..tree import SubtreeInfo, Tree
 from .model import Document, NodeElement, TreeDefinition
 from .plan import (
     ADD_CHILD,
+    APPEND,
     MAX_TREE_DEPTH,
     REGISTRATIONS,
     ROOT,
@@ -646,7 +647,7 @@ def _attach(parent: TreeNode, child: TreeNode) -> int:
     """Make ``child`` a child of ``parent``; how (``ADD_CHILD``, ``SET_CHILD``)."""
     if isinstance(parent, ControlNode):
         parent.add_child(child)
-        return ADD_CHILD
+        return APPEND if type(parent).add_child is ControlNode.add_child else ADD_CHILD
     if isinstance(parent, DecoratorNode):
         parent.set_child(child)
         return SET_CHILD

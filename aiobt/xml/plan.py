@@ -23,7 +23,7 @@ import sys
 import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Final
+from typing import TYPE_CHECKING, Any, Final, NamedTuple
 
 from .._context import TreeContext
 from ..blackboard import Blackboard
@@ -43,10 +43,12 @@ MAX_TREE_DEPTH: Final = 5000
 _FRAMES_PER_LEVEL: Final = 4
 _FRAME_MARGIN: Final = 500
 
-#: How a node joins its parent: it is the root, a control's child, a decorator's child.
+#: How a node joins its parent: it is the root, a control's child (``add_child``; ``APPEND``
+#: when that is ``ControlNode.add_child`` itself, done inline), a decorator's child.
 ROOT: Final = 0
 ADD_CHILD: Final = 1
 SET_CHILD: Final = 2
+APPEND: Final = 3
 
 #: The factory's registrations when each tree was created (BT.CPP ``Tree::manifests``), kept
 #: beside the tree: the node models written with it (``write_tree_to_xml``).
@@ -74,13 +76,14 @@ class ScopeStep:
     autoremap: bool
 
 
-@dataclass(frozen=True, slots=True)
-class NodeStep:
+class NodeStep(NamedTuple):
     """One node of a plan, in creation order (depth-first, children in document order).
+
+    A named tuple: :func:`instantiate` unpacks it in one go.
 
     Attributes:
         parent: the index of the parent's step (-1 for the root).
-        attach: ``ROOT``, ``ADD_CHILD`` or ``SET_CHILD``.
+        attach: ``ROOT``, ``ADD_CHILD``, ``APPEND`` or ``SET_CHILD``.
         scope: the index of the scope (``Tree.subtrees``) the node lives in.
         build: what builds it: ``build(name, config)``.
         entries: ``(key, type, converter)`` of the entries its ports declare, in order.
@@ -136,45 +139,74 @@ class TreePlan:
 def instantiate(
     plan: TreePlan, blackboard: Blackboard, enums: Mapping[str, int], halt_timeout: float
 ) -> Tree:
-    """A new tree from ``plan``, with ``blackboard`` as its root scope."""
+    """A new tree from ``plan``, with ``blackboard`` as its root scope.
+
+    The hottest loop of tree creation: ``NodeConfig.shared`` and ``construct`` are inlined.
+    """
     context = TreeContext(enums, halt_timeout)
     infos = [SubtreeInfo(plan.tree_id, "", blackboard)]
-    nodes: list[TreeNode] = []
+    scopes = [blackboard]
+    scope_nodes = [infos[0].nodes]
+    nodes: list[Any] = []
     append = nodes.append
-    shared = NodeConfig.shared
-    for step in plan.steps:
-        info = infos[step.scope]
-        scope = info.blackboard
-        for key, target, converter in step.entries:
-            declare_entry(step.element, scope, key, target, converter)
-        config = shared(
-            scope,
-            step.input_ports,
-            step.output_ports,
-            enums,
-            step.path,
-            step.uid,
-            step.other_attributes,
-            step.manifest_ports,
-            step.scripts,
-            step.resolved_ports,
-        )
-        node = construct(step.element, step.build, step.name, config)
-        node.registration_id = step.registration_id
-        node._element = step.element
+    new_config = NodeConfig.__new__
+    for (
+        parent,
+        attach,
+        scope_index,
+        build,
+        name,
+        element,
+        registration_id,
+        path,
+        uid,
+        input_ports,
+        output_ports,
+        other_attributes,
+        manifest_ports,
+        scripts,
+        resolved_ports,
+        entries,
+        conditions,
+        opens,
+    ) in plan.steps:
+        scope = scopes[scope_index]
+        for key, target, converter in entries:
+            declare_entry(element, scope, key, target, converter)
+        config = new_config(NodeConfig)
+        config.blackboard = scope
+        config.input_ports = input_ports
+        config.output_ports = output_ports
+        config.enums = enums
+        config.path = path
+        config.uid = uid
+        config.other_attributes = other_attributes
+        config.manifest_ports = manifest_ports
+        config.conditions = scripts
+        config.resolved_ports = resolved_ports
+        try:
+            node = build(name, config)
+        except _BUILD_ERRORS as exc:
+            raise _located(element, exc) from _cause(exc)
+        if not isinstance(node, TreeNode):
+            raise _not_a_node(element, node)
+        node.registration_id = registration_id
+        node._element = element
         node._context = context
-        if step.conditions:
-            conditions = Conditions()
-            for slot, script in step.conditions:
-                setattr(conditions, slot, script)
-            node._conditions = conditions
-        info.nodes.append(node)
-        if step.attach == ADD_CHILD:
-            nodes[step.parent].add_child(node)  # type: ignore[attr-defined]
-        elif step.attach == SET_CHILD:
-            nodes[step.parent].set_child(node)  # type: ignore[attr-defined]
+        if conditions:
+            node._conditions = _conditions(conditions)
+        scope_nodes[scope_index].append(node)
+        if attach == APPEND:
+            owner = nodes[parent]
+            children = owner.children
+            node._parent = owner
+            node._child_index = len(children)
+            children.append(node)
+        elif attach == ADD_CHILD:
+            nodes[parent].add_child(node)
+        elif attach == SET_CHILD:
+            nodes[parent].set_child(node)
         append(node)
-        opens = step.opens
         if opens is not None:
             child = Blackboard.create(scope)
             for remap, port, value in opens.operations:
@@ -183,7 +215,10 @@ def instantiate(
                 else:
                     child.create_local_entry(port, value)
             child.enable_autoremap(opens.autoremap)
-            infos.append(SubtreeInfo(opens.tree_id, opens.instance_path, child))
+            info = SubtreeInfo(opens.tree_id, opens.instance_path, child)
+            infos.append(info)
+            scopes.append(child)
+            scope_nodes.append(info.nodes)
     ensure_recursion_limit(plan.depth)
     watch_blackboards(context, blackboard, infos)
     tree = Tree(nodes[0], context, infos)
@@ -191,24 +226,49 @@ def instantiate(
     return tree
 
 
+def _conditions(scripts: tuple[tuple[str, Any], ...]) -> Conditions:
+    conditions = Conditions()
+    for slot, script in scripts:
+        setattr(conditions, slot, script)
+    return conditions
+
+
 def construct(element: NodeElement, build: NodeBuilder, name: str, config: NodeConfig) -> TreeNode:
     """``build(name, config)``, its errors located at ``element``."""
     try:
         node = build(name, config)
-    except ScriptSyntaxError as exc:
-        raise exc.located(f"{element.location}, {element.describe()}") from None
-    except (LogicError, ValueError, TypeError, KeyError) as exc:
-        raise XMLError(
-            f"{element.describe()}: {exc}", filename=element.filename, line=element.line
-        ) from exc
+    except _BUILD_ERRORS as exc:
+        raise _located(element, exc) from _cause(exc)
     if not isinstance(node, TreeNode):
-        raise XMLError(
-            f"{element.describe()}: the builder of [{element.node_id}] returned {node!r}, "
-            "not a TreeNode",
-            filename=element.filename,
-            line=element.line,
-        )
+        raise _not_a_node(element, node)
     return node
+
+
+#: The exceptions of a node's constructor reported as load errors at its element.
+_BUILD_ERRORS: Final = (LogicError, ValueError, TypeError, KeyError)
+
+
+def _located(element: NodeElement, exc: Exception) -> LogicError:
+    """The error of a node's constructor, located at its element: a script syntax error
+    says where the script is written, any other is an XMLError of the element."""
+    if isinstance(exc, ScriptSyntaxError):
+        return exc.located(f"{element.location}, {element.describe()}")
+    return XMLError(f"{element.describe()}: {exc}", filename=element.filename, line=element.line)
+
+
+def _cause(exc: Exception) -> Exception | None:
+    """What ``_located(exc)`` is raised from: nothing for a script error (its message says
+    it all), else the constructor's exception."""
+    return None if isinstance(exc, ScriptSyntaxError) else exc
+
+
+def _not_a_node(element: NodeElement, node: object) -> XMLError:
+    return XMLError(
+        f"{element.describe()}: the builder of [{element.node_id}] returned {node!r}, "
+        "not a TreeNode",
+        filename=element.filename,
+        line=element.line,
+    )
 
 
 def declare_entry(
