@@ -50,6 +50,8 @@ demo: $(STAMP)
 bench: $(STAMP)
 	$(PY) benchmarks/bench_script.py
 	$(PY) benchmarks/bench_tick.py
+	$(PY) benchmarks/bench_create.py
+	$(PY) benchmarks/bench_scale.py
 
 # The whole CI: `make test`, then the suite on every other Python the package claims.
 ci:

@@ -8,10 +8,12 @@ from ._context import check_halt_timeout
 __all__ = ("BehaviorTreeFactory", "NodeManifest", "NodeRegistration")
 
 import enum
+import gc
 import inspect
 import warnings
 from collections import OrderedDict
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -73,6 +75,20 @@ def _check_ports(registration_id: str, ports: Iterable[PortInfo]) -> tuple[PortI
             raise RegistrationError(f"node [{registration_id}]: port [{info.name}] declared twice")
         seen.add(info.name)
     return result
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Parsing a text and creating a tree make many objects and almost no garbage: the
+    cyclic collector, which would walk the objects made so far again and again (all of a
+    large tree, several times), waits until they are made."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 class BehaviorTreeFactory:
@@ -396,7 +412,8 @@ class BehaviorTreeFactory:
                 document, stacklevel=stacklevel, check=checked != self._version, warn=True
             )
             return document
-        document = read_text(xml, limits=self.reader_limits)
+        with _collector_paused():
+            document = read_text(xml, limits=self.reader_limits)
         self._add_document(document, stacklevel=stacklevel)
         if len(xml) <= CACHEABLE_TEXT and not document.included_files:
             self._parsed[key] = (document, self._version)
@@ -475,10 +492,12 @@ class BehaviorTreeFactory:
             plan, generation = kept
             if self._holds(plan, generation):
                 self._plans.move_to_end(key)
-                return instantiate(plan, bb, self._enums, self.halt_timeout)
+                with _collector_paused():
+                    return instantiate(plan, bb, self._enums, self.halt_timeout)
             self._forget_plan(key)
         generation = (self._version, converters_generation())
-        tree, plan = build_tree(self, tree_id, bb)
+        with _collector_paused():
+            tree, plan = build_tree(self, tree_id, bb)
         self._keep_plan(key, plan, generation)
         return tree
 

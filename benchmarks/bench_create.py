@@ -21,17 +21,16 @@ Run: ``python benchmarks/bench_create.py [--json rows.json]``.
 
 from __future__ import annotations
 
-import argparse
 import gc
-import json
 import time
 from collections.abc import Callable
 from typing import Any
 
+from _rows import json_path, report, rows
+
 import aiobt
 
 ROUNDS = 7  # best of ROUNDS
-PEER_NAME = "BT.CPP 4.8.2"
 
 MISSION = """<root BTCPP_format="4" main_tree_to_execute="Mission">
   <BehaviorTree ID="Mission">
@@ -199,38 +198,10 @@ def measure() -> tuple[dict[str, float], dict[str, float] | None]:
     return mine, peer
 
 
-def rows(ours: dict[str, float], theirs: dict[str, float] | None) -> list[dict[str, Any]]:
-    """The JSON rows: one per measurement, the peer's figure null when it is missing."""
-    result = []
-    for name, value in ours.items():
-        peer = theirs.get(name) if theirs is not None else None
-        result.append(
-            {
-                "name": name,
-                "aiobt": value,
-                "peer": peer,
-                "peer_name": PEER_NAME,
-                "unit": "µs",
-                "ratio": value / peer if peer else None,
-            }
-        )
-    return result
-
-
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", metavar="PATH", help="write the rows as JSON to PATH")
-    args = parser.parse_args()
-    table = rows(*measure())
-    print("µs per tree (lower is better); ratio = aiobt / BT.CPP")
-    print(f"{'row':<20} {'aiobt':>10} {'BT.CPP':>10} {'ratio':>7}")
-    for row in table:
-        peer = "n/a" if row["peer"] is None else f"{row['peer']:10.1f}"
-        ratio = "n/a" if row["ratio"] is None else f"{row['ratio']:7.2f}"
-        print(f"{row['name']:<20} {row['aiobt']:10.1f} {peer:>10} {ratio:>7}")
-    if args.json:
-        with open(args.json, "w", encoding="utf-8") as stream:
-            json.dump(table, stream, indent=2)
+    path = json_path(__doc__.splitlines()[0])
+    table = rows(*measure(), unit=lambda name: "µs")
+    report("µs per tree (lower is better); ratio = aiobt / BT.CPP", table, path)
 
 
 if __name__ == "__main__":

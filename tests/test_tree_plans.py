@@ -13,6 +13,7 @@ import pytest
 
 import aiobt
 import aiobt.factory
+import aiobt.xml.builder
 from aiobt import NodeStatus, input_port
 from aiobt.errors import PortError, UnknownNodeError, XMLError
 from aiobt.nodes.actions.always_success_node import AlwaysSuccessNode
@@ -68,7 +69,7 @@ def make_factory() -> aiobt.BehaviorTreeFactory:
 def builds(monkeypatch: pytest.MonkeyPatch) -> list[str]:
     """The tree IDs built from their definitions (not from a plan), in order."""
     built: list[str] = []
-    real = aiobt.factory.build_tree
+    real = aiobt.xml.builder.build_tree
 
     def counting(registry: Any, tree_id: str, blackboard: Any = None) -> Any:
         built.append(tree_id)
