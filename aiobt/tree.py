@@ -9,7 +9,7 @@ import asyncio
 import enum
 import math
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Coroutine, Iterator
 from dataclasses import dataclass, field
 from types import TracebackType
 from typing import TYPE_CHECKING
@@ -214,16 +214,61 @@ class Tree:
         return ChangeStream(self, max_buffer)
 
     # -- ticking ------------------------------------------------------------------------------
-    async def tick_exactly_once(self) -> NodeStatus:
-        """Tick the root once; never re-tick, even when a node asked for it."""
-        self._require_scope("tick_exactly_once")
-        return await self._tick_root(_Mode.EXACTLY_ONCE, 0.0)
+    def tick_exactly_once(self) -> Coroutine[None, None, NodeStatus]:
+        """Tick the root once; never re-tick, even when a node asked for it.
 
-    async def tick_once(self) -> NodeStatus:
+        A coroutine function: ``await tree.tick_exactly_once()`` (written as a plain
+        function returning the coroutine of ``_tick``, one coroutine per tick instead of
+        two: this is the fixed cost of every tick)."""
+        return self._tick(_Mode.EXACTLY_ONCE, "tick_exactly_once")
+
+    def tick_once(self) -> Coroutine[None, None, NodeStatus]:
         """Tick the root, and again at once while it is RUNNING and a wake-up is pending
-        (one asked for before or during the tick, as BT.CPP's ``tickOnce``)."""
-        self._require_scope("tick_once")
-        return await self._tick_root(_Mode.ONCE, 0.0)
+        (one asked for before or during the tick, as BT.CPP's ``tickOnce``).
+
+        A coroutine function: ``await tree.tick_once()`` (see ``tick_exactly_once``)."""
+        return self._tick(_Mode.ONCE, "tick_once")
+
+    async def _tick(self, mode: _Mode, what: str) -> NodeStatus:
+        """``tick_once()`` and ``tick_exactly_once()``: ``_tick_root()``, with the common case
+        done here in one coroutine, without its frames. That case is a tree without coroutine
+        actions (no runner), with nothing to settle and no error kept: its tick never waits.
+        The steps are ``_drive()``'s, in the same order."""
+        if self._group_cm is None or self._thread != threading.get_ident():
+            self._require_scope(what)
+        context = self._context
+        if (
+            self._driver
+            or context.uses_runner
+            or context._unsettled
+            or context.background_error is not None
+        ):
+            return await self._tick_root(mode, 0.0)
+        self._driver = True
+        try:
+            while True:
+                # _tick_now(), inlined.
+                context.outside_write = False
+                context.ticking = True
+                try:
+                    status = self.root_node.execute_tick()
+                finally:
+                    context.ticking = False
+                if self._halt_requests:
+                    return await self._halt_on_request()
+                if status is RUNNING and mode is _Mode.ONCE and context.wake_flag:
+                    status = await self._reticks(status, in_runner=False)
+                    if self._halt_requests:
+                        return await self._halt_on_request()
+                if self._end_tick(status):
+                    return status
+        except BaseException:
+            await self._halt_after_error()
+            raise
+        finally:
+            self._driver = False
+            if self._halt_requests:
+                self._answer_halt_requests(None)
 
     async def tick_while_running(self, sleep: float | None = 0.01) -> NodeStatus:
         """Tick until the root returns SUCCESS, FAILURE or SKIPPED.
@@ -283,25 +328,12 @@ class Tree:
                 status = await self._tick_in_runner() if in_runner else self._tick_now()
                 if self._halt_requests:
                     return await self._halt_on_request()
-                if mode is not _Mode.EXACTLY_ONCE:
-                    reticks = 0
-                    while status is RUNNING and context.wake_flag and reticks < MAX_RETICKS:
-                        context.wake_flag = False
-                        reticks += 1
-                        if reticks % _RETICKS_PER_CHECKPOINT == 0:
-                            await anyio.lowlevel.checkpoint()
-                        status = await self._tick_in_runner() if in_runner else self._tick_now()
-                        if self._halt_requests:
-                            return await self._halt_on_request()
-                self._status = status
-                if status is SUCCESS or status is FAILURE:
-                    root.reset_status()
-                    self._last_result = status
-                elif status is NodeStatus.SKIPPED:
-                    self._last_result = status
-                if status is IDLE:
+                if mode is not _Mode.EXACTLY_ONCE and status is RUNNING and context.wake_flag:
+                    status = await self._reticks(status, in_runner)
+                    if self._halt_requests:
+                        return await self._halt_on_request()
+                if not self._end_tick(status):
                     continue
-                context.raise_background_error()
                 if mode is not _Mode.WHILE_RUNNING or status is not RUNNING:
                     return status
                 if root._quiet:
@@ -323,13 +355,46 @@ class Tree:
                 if context.unsettled:
                     await context.settle()
         except BaseException:
-            # The tree is halted before any error or cancellation leaves it: every RUNNING
-            # node is halted, its task's cleanup awaited and its _onHalted run
-            # (docs/differences.md).
-            with anyio.CancelScope(shield=True):
-                await self._halt_everything(suppress=True)
-            context.held_cancel = None  # the exception in flight is what leaves
+            await self._halt_after_error()
             raise
+
+    async def _reticks(self, status: NodeStatus, in_runner: bool) -> NodeStatus:
+        """Tick again at once while the root is RUNNING and a wake-up is pending (at most
+        ``MAX_RETICKS`` times, yielding to the loop every ``_RETICKS_PER_CHECKPOINT``); stop
+        early when a halt_tree() is waiting, which the caller answers."""
+        context = self._context
+        reticks = 0
+        while status is RUNNING and context.wake_flag and reticks < MAX_RETICKS:
+            context.wake_flag = False
+            reticks += 1
+            if reticks % _RETICKS_PER_CHECKPOINT == 0:
+                await anyio.lowlevel.checkpoint()
+            status = await self._tick_in_runner() if in_runner else self._tick_now()
+            if self._halt_requests:
+                break
+        return status
+
+    def _end_tick(self, status: NodeStatus) -> bool:
+        """Keep what the root returned (a completed root goes back to IDLE) and raise an error
+        kept from outside the tick; False when the root returned IDLE (tick again)."""
+        self._status = status
+        if status is SUCCESS or status is FAILURE:
+            self.root_node.reset_status()
+            self._last_result = status
+        elif status is NodeStatus.SKIPPED:
+            self._last_result = status
+        if status is IDLE:
+            return False
+        if self._context.background_error is not None:
+            self._context.raise_background_error()
+        return True
+
+    async def _halt_after_error(self) -> None:
+        """The tree is halted before any error or cancellation leaves it: every RUNNING node
+        is halted, its task's cleanup awaited and its _onHalted run (docs/differences.md)."""
+        with anyio.CancelScope(shield=True):
+            await self._halt_everything(suppress=True)
+        self._context.held_cancel = None  # the exception in flight is what leaves
 
     def _tick_now(self) -> NodeStatus:
         """A tick of a tree without coroutine actions: nothing in it ever waits."""

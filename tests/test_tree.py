@@ -325,13 +325,13 @@ async def test_waiting_on_tasks_does_not_poll_even_with_a_sleep() -> None:
         .replace('<root BTCPP_format="4">', '<root BTCPP_format="4" main_tree_to_execute="Main">')
     )
     root = tree.root_node
-    original = root.tick
+    original = root.execute_tick  # a Sequence's tick() is fused into its execute_tick()
 
     def counting_tick() -> NodeStatus:
         ticks.append(1)
         return original()
 
-    root.tick = counting_tick  # type: ignore[method-assign]
+    root.execute_tick = counting_tick  # type: ignore[method-assign]
     assert await tree.tick_while_running(sleep=0.001) is SUCCESS
     assert len(ticks) == 2  # 0.2 s at a 1 ms poll would be ~200 ticks
 

@@ -16,7 +16,6 @@ __all__ = (
 from collections.abc import Callable
 from typing import Any, ClassVar
 
-from ..errors import LogicError
 from ..status import NodeStatus, NodeType
 from .tree_node import NodeConfig, TreeNode
 
@@ -55,11 +54,7 @@ class SyncActionNode(ActionNodeBase):
     """An action that finishes in the tick that starts it: ``tick()`` returns SUCCESS or
     FAILURE; RUNNING is an error."""
 
-    def execute_tick(self) -> NodeStatus:
-        result = TreeNode.execute_tick(self)
-        if result is RUNNING:
-            raise LogicError(f"SyncActionNode MUST never return RUNNING (node '{self.full_path}')")
-        return result
+    _refuses_running: ClassVar[bool] = True  # TreeNode.execute_tick raises the LogicError
 
 
 SimpleFunction = Callable[[Any], object]

@@ -174,6 +174,9 @@ class TreeNode:
     #: Nodes that, while RUNNING, tick nothing but one running child (Sequence, Inverter...):
     #: they are quiet when that child is (see ``_quiet``).
     _forwards_quiet: ClassVar[bool] = False
+    #: Nodes for which RUNNING is an error (SyncActionNode): checked here, after the status
+    #: is stored, rather than in an override of ``execute_tick`` (one frame less per leaf).
+    _refuses_running: ClassVar[bool] = False
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         self.name = name
@@ -260,10 +263,16 @@ class TreeNode:
                     sink.append(self)
                     sink.append(prev)
                     sink.append(result)
-        if result is RUNNING and self._forwards_quiet:
-            child = self._quiet_source()
-            self._quiet = child is not None and child._quiet
+        if result is RUNNING:
+            if self._forwards_quiet:
+                child = self._quiet_source()
+                self._quiet = child is not None and child._quiet
+            elif self._refuses_running:
+                raise self._running_refused()
         return result
+
+    def _running_refused(self) -> LogicError:
+        return LogicError(f"SyncActionNode MUST never return RUNNING (node '{self.full_path}')")
 
     def _wrap(self, exc: Exception) -> NodeExecutionError:
         return NodeExecutionError(self.full_path, self.registration_id, self.name, str(exc))
@@ -308,9 +317,12 @@ class TreeNode:
             self._notify_skipped()
         elif result is not self.status or result is IDLE:
             self.set_status(result)
-        if result is RUNNING and self._forwards_quiet:
-            child = self._quiet_source()
-            self._quiet = not conditions.ticked_always and child is not None and child._quiet
+        if result is RUNNING:
+            if self._forwards_quiet:
+                child = self._quiet_source()
+                self._quiet = not conditions.ticked_always and child is not None and child._quiet
+            elif self._refuses_running:
+                raise self._running_refused()
         return result
 
     def _notify_skipped(self) -> None:
