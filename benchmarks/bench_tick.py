@@ -19,11 +19,17 @@ are ticked in turn, round after round, and their cost is given against that plai
 (the issue's limit for aiobt: 1.3x): on a shared machine, the rows measured one after the
 other drift more than the costs measured here.
 
-Prints microseconds per node-tick and the ratios. Run: ``python benchmarks/bench_tick.py``.
+Prints microseconds per node-tick and the ratios. Run: ``python benchmarks/bench_tick.py``;
+``--json PATH`` also writes the rows to PATH as a JSON list of ``{"name", "aiobt", "peer",
+"peer_name", "unit", "ratio"}``: each tree against BT.CPP (``peer`` null without
+behaviortreepy), ``NAME/py_trees`` against py_trees where it has the tree, and
+``NAME/overhead`` for each observed row against the plain tree ticked in turn with it.
 """
 
 from __future__ import annotations
 
+import argparse
+import json
 import socket
 import tempfile
 import time
@@ -292,13 +298,34 @@ def _ratio(a: float, b: float | None) -> str:
     return "   n/a" if b is None else f"{a / b:6.2f}"
 
 
-def main() -> None:
+UNIT = "us/node-tick"
+
+
+def _json_row(name: str, ours: float, peer: float | None, peer_name: str) -> dict[str, Any]:
+    return {
+        "name": name,
+        "aiobt": ours,
+        "peer": peer,
+        "peer_name": peer_name,
+        "unit": UNIT,
+        "ratio": None if peer is None else ours / peer,
+    }
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--json", type=Path, metavar="PATH", help="also write the rows as JSON")
+    args = parser.parse_args(argv)
+    rows: list[dict[str, Any]] = []
     print("µs per node-tick (lower is better); ratio = aiobt / peer")
     print(
         f"{'tree':<10} {'aiobt':>8} {'py_trees':>8} {'BT.CPP':>8} {'/py_trees':>9} {'/BT.CPP':>7}"
     )
 
     def row(shape: str, ours: float, pyt: float | None, cpp: float | None) -> None:
+        rows.append(_json_row(shape, ours, cpp, "BT.CPP"))
+        if pyt is not None:
+            rows.append(_json_row(f"{shape}/py_trees", ours, pyt, "py_trees"))
         print(
             f"{shape:<10} {_fmt(ours)} {_fmt(pyt)} {_fmt(cpp)} {_ratio(ours, pyt):>9} "
             f"{_ratio(ours, cpp):>7}"
@@ -321,8 +348,11 @@ def main() -> None:
     )
     for shape, names in OBSERVED.items():
         print(f"{shape:<10} {ours[shape] / ours['wide']:6.2f}x  aiobt: {', '.join(names)}")
+        rows.append(_json_row(f"{shape}/overhead", ours[shape], ours["wide"], "aiobt wide"))
     if theirs is not None:
         print(f"{'wide+log':<10} {theirs[1] / theirs[0]:6.2f}x  BT.CPP 4.8.2: FileLogger")
+    if args.json is not None:
+        args.json.write_text(json.dumps(rows, indent=1) + "\n", encoding="utf-8")
 
 
 if __name__ == "__main__":
