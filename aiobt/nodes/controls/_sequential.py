@@ -118,7 +118,9 @@ class SequentialNode(ControlNode):
                 child_status = child.status
                 if child_status is not IDLE:
                     if child_status is RUNNING:
-                        child.halt_node()
+                        child.halt_node()  # which may leave it at any status
+                        child.reset_status()
+                        continue
                     # child.reset_status(), inlined.
                     child.status = IDLE
                     trace = child._trace
