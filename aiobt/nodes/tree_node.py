@@ -271,10 +271,23 @@ class TreeNode:
     def _execute_tick_with_conditions(self) -> NodeStatus:
         conditions = self._conditions
         assert conditions is not None
-        result = self._check_pre_conditions(conditions)
+        status = self.status
+        result: NodeStatus | None = None
+        # The pre-condition checks only when there is one to evaluate (a node with only
+        # post-conditions or callbacks skips the call).
+        if status is IDLE:
+            if (
+                conditions.failure_if is not None
+                or conditions.success_if is not None
+                or conditions.skip_if is not None
+                or conditions.while_ is not None
+            ):
+                result = self._check_pre_conditions(conditions)
+        elif status is RUNNING and conditions.while_ is not None:
+            result = self._check_pre_conditions(conditions)
         if result is None:
             pre_tick = conditions.pre_tick
-            if pre_tick is not None and self.status is not SUCCESS and self.status is not FAILURE:
+            if pre_tick is not None and status is not SUCCESS and status is not FAILURE:
                 override = pre_tick(self)
                 if override is SUCCESS or override is FAILURE:
                     result = override  # the real tick() is not called
@@ -289,16 +302,24 @@ class TreeNode:
                 raise self._wrap(exc) from exc
             if monitor is not None:
                 monitor(self, result, perf_counter() - started)
-        if result is SUCCESS:
-            if conditions.on_success is not None:
-                self._run_script(conditions.on_success, "_onSuccess")
-            if conditions.post is not None:
-                self._run_script(conditions.post, "_post")
-        elif result is FAILURE:
-            if conditions.on_failure is not None:
-                self._run_script(conditions.on_failure, "_onFailure")
-            if conditions.post is not None:
-                self._run_script(conditions.post, "_post")
+        if result is SUCCESS or result is FAILURE:
+            post = conditions.post
+            if result is SUCCESS:
+                script, attribute = conditions.on_success, "_onSuccess"
+            else:
+                script, attribute = conditions.on_failure, "_onFailure"
+            if script is not None or post is not None:
+                # The scripts called here, not through _run_script: one call less each.
+                config = self.config
+                try:
+                    if script is not None:
+                        script(config.blackboard, config.enums)
+                    if post is not None:
+                        script, attribute = post, "_post"
+                        post(config.blackboard, config.enums)
+                except Exception as exc:
+                    assert script is not None
+                    raise self._script_failed(exc, script, attribute) from exc
         post_tick = conditions.post_tick
         if post_tick is not None:
             override = post_tick(self, result)
@@ -347,14 +368,20 @@ class TreeNode:
 
     def _test(self, script: Script, attribute: str) -> bool:
         """The truth of a pre-condition; an error is this node's, located at ``attribute``."""
+        config = self.config
         try:
-            return to_bool(script(self.config.blackboard, self.config.enums))
+            value = script(config.blackboard, config.enums)
+            # to_bool's first case inline: a comparison or a logic operator gives 1.0 / 0.0.
+            if type(value) is float and value >= 0.0:
+                return value != 0.0
+            return to_bool(value)
         except Exception as exc:
             raise self._script_failed(exc, script, attribute) from exc
 
     def _run_script(self, script: Script, attribute: str | None = None) -> None:
-        """Run a post-condition (or ``_onHalted``) script. With its ``attribute``, an error is
-        wrapped as this node's and located there; without, it propagates as it is."""
+        """Run an ``_onHalted`` script (the post-conditions are called inline). With its
+        ``attribute``, an error is wrapped as this node's and located there; without, it
+        propagates as it is."""
         if attribute is None:
             script(self.config.blackboard, self.config.enums)
             return

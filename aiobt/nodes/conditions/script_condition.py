@@ -68,7 +68,11 @@ class ScriptCondition(ConditionNode):
         assert script is not None, "this is a bug in aiobt, please report it"
         config = self.config
         try:
-            return SUCCESS if to_bool(script(config.blackboard, config.enums)) else FAILURE
+            value = script(config.blackboard, config.enums)
+            # to_bool's first case inline: a comparison or a logic operator gives 1.0 / 0.0.
+            if type(value) is float and value >= 0.0:
+                return SUCCESS if value != 0.0 else FAILURE
+            return SUCCESS if to_bool(value) else FAILURE
         except ScriptError as exc:
             self._locate_script_error(exc, script, CODE)
             raise
