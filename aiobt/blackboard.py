@@ -431,11 +431,14 @@ class Blackboard:
             BlackboardError: (a ``KeyError``) no default, and there is no such entry or it is
                 empty.
         """
-        entry = self.get_entry(key)
+        # get_entry inline: a local hit costs one dict lookup, not a call more.
+        entry = self._storage.get(key)
         if entry is None:
-            if default is not _NO_DEFAULT:
-                return default
-            raise BlackboardError(f"Blackboard.get() error. Missing key [{key}]", key)
+            entry = self._find(key)
+            if entry is None:
+                if default is not _NO_DEFAULT:
+                    return default
+                raise BlackboardError(f"Blackboard.get() error. Missing key [{key}]", key)
         value = entry.value
         if value is EMPTY:
             if default is not _NO_DEFAULT:
