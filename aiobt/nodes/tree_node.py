@@ -273,18 +273,25 @@ class TreeNode:
         assert conditions is not None
         status = self.status
         result: NodeStatus | None = None
-        # The pre-condition checks only when there is one to evaluate (a node with only
-        # post-conditions or callbacks skips the call).
+        # The pre-conditions in the order of the spec §1.3, tested here rather than in a
+        # method of their own: a call less on every tick of a node that has them.
         if status is IDLE:
-            if (
-                conditions.failure_if is not None
-                or conditions.success_if is not None
-                or conditions.skip_if is not None
-                or conditions.while_ is not None
+            test = self._test
+            if conditions.failure_if is not None and test(conditions.failure_if, "_failureIf"):
+                result = FAILURE
+            elif conditions.success_if is not None and test(conditions.success_if, "_successIf"):
+                result = SUCCESS
+            elif (conditions.skip_if is not None and test(conditions.skip_if, "_skipIf")) or (
+                conditions.while_ is not None and not test(conditions.while_, "_while")
             ):
-                result = self._check_pre_conditions(conditions)
-        elif status is RUNNING and conditions.while_ is not None:
-            result = self._check_pre_conditions(conditions)
+                result = SKIPPED
+        elif (
+            status is RUNNING
+            and conditions.while_ is not None
+            and not self._test(conditions.while_, "_while")
+        ):
+            self.halt_node()
+            result = SKIPPED
         if result is None:
             pre_tick = conditions.pre_tick
             if pre_tick is not None and status is not SUCCESS and status is not FAILURE:
@@ -327,8 +334,14 @@ class TreeNode:
                 result = override
         if result is SKIPPED:
             self._notify_skipped()
-        elif result is not self.status or result is IDLE:
-            self.set_status(result)
+        elif result is IDLE:
+            self.set_status(result)  # raises the LogicError
+        elif result is not self.status:
+            # set_status inlined (a call less), as in execute_tick.
+            prev = self.status
+            self.status = result
+            if self._trace is not None:
+                self._notify(prev, result)
         if result is RUNNING and self._forwards_quiet:
             child = self._quiet_source()
             self._quiet = not conditions.ticked_always and child is not None and child._quiet
@@ -344,27 +357,6 @@ class TreeNode:
         if self._trace is not None and self.status is IDLE:
             self._notify(IDLE, SKIPPED)
             self._notify(SKIPPED, IDLE)
-
-    def _check_pre_conditions(self, conditions: Conditions) -> NodeStatus | None:
-        status = self.status
-        test = self._test
-        if status is IDLE:
-            if conditions.failure_if is not None and test(conditions.failure_if, "_failureIf"):
-                return FAILURE
-            if conditions.success_if is not None and test(conditions.success_if, "_successIf"):
-                return SUCCESS
-            if conditions.skip_if is not None and test(conditions.skip_if, "_skipIf"):
-                return SKIPPED
-            if conditions.while_ is not None and not test(conditions.while_, "_while"):
-                return SKIPPED
-        elif (
-            status is RUNNING
-            and conditions.while_ is not None
-            and not test(conditions.while_, "_while")
-        ):
-            self.halt_node()
-            return SKIPPED
-        return None
 
     def _test(self, script: Script, attribute: str) -> bool:
         """The truth of a pre-condition; an error is this node's, located at ``attribute``."""
