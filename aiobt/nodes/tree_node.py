@@ -334,10 +334,30 @@ class TreeNode:
     def _execute_tick_with_conditions(self) -> NodeStatus:
         conditions = self._conditions
         assert conditions is not None
-        result = self._check_pre_conditions(conditions)
+        status = self.status
+        result: NodeStatus | None = None
+        # The pre-conditions in the order of the spec §1.3, tested here rather than in a
+        # method of their own: a call less on every tick of a node that has them.
+        if status is IDLE:
+            test = self._test
+            if conditions.failure_if is not None and test(conditions.failure_if, "_failureIf"):
+                result = FAILURE
+            elif conditions.success_if is not None and test(conditions.success_if, "_successIf"):
+                result = SUCCESS
+            elif (conditions.skip_if is not None and test(conditions.skip_if, "_skipIf")) or (
+                conditions.while_ is not None and not test(conditions.while_, "_while")
+            ):
+                result = SKIPPED
+        elif (
+            status is RUNNING
+            and conditions.while_ is not None
+            and not self._test(conditions.while_, "_while")
+        ):
+            self.halt_node()
+            result = SKIPPED
         if result is None:
             pre_tick = conditions.pre_tick
-            if pre_tick is not None and self.status is not SUCCESS and self.status is not FAILURE:
+            if pre_tick is not None and status is not SUCCESS and status is not FAILURE:
                 override = pre_tick(self)
                 if override is SUCCESS or override is FAILURE:
                     result = override  # the real tick() is not called
@@ -352,16 +372,24 @@ class TreeNode:
                 raise self._wrap(exc) from exc
             if monitor is not None:
                 monitor(self, result, perf_counter() - started)
-        if result is SUCCESS:
-            if conditions.on_success is not None:
-                self._run_script(conditions.on_success, "_onSuccess")
-            if conditions.post is not None:
-                self._run_script(conditions.post, "_post")
-        elif result is FAILURE:
-            if conditions.on_failure is not None:
-                self._run_script(conditions.on_failure, "_onFailure")
-            if conditions.post is not None:
-                self._run_script(conditions.post, "_post")
+        if result is SUCCESS or result is FAILURE:
+            post = conditions.post
+            if result is SUCCESS:
+                script, attribute = conditions.on_success, "_onSuccess"
+            else:
+                script, attribute = conditions.on_failure, "_onFailure"
+            if script is not None or post is not None:
+                # The scripts called here, not through _run_script: one call less each.
+                config = self.config
+                try:
+                    if script is not None:
+                        script(config.blackboard, config.enums)
+                    if post is not None:
+                        script, attribute = post, "_post"
+                        post(config.blackboard, config.enums)
+                except Exception as exc:
+                    assert script is not None
+                    raise self._script_failed(exc, script, attribute) from exc
         post_tick = conditions.post_tick
         if post_tick is not None:
             override = post_tick(self, result)
@@ -369,8 +397,14 @@ class TreeNode:
                 result = override
         if result is SKIPPED:
             self._notify_skipped()
-        elif result is not self.status or result is IDLE:
-            self.set_status(result)
+        elif result is IDLE:
+            self.set_status(result)  # raises the LogicError
+        elif result is not self.status:
+            # set_status inlined (a call less), as in execute_tick.
+            prev = self.status
+            self.status = result
+            if self._trace is not None:
+                self._notify(prev, result)
         if result is RUNNING:
             if self._forwards_quiet:
                 child = self._quiet_source()
@@ -390,37 +424,22 @@ class TreeNode:
             self._notify(IDLE, SKIPPED)
             self._notify(SKIPPED, IDLE)
 
-    def _check_pre_conditions(self, conditions: Conditions) -> NodeStatus | None:
-        status = self.status
-        test = self._test
-        if status is IDLE:
-            if conditions.failure_if is not None and test(conditions.failure_if, "_failureIf"):
-                return FAILURE
-            if conditions.success_if is not None and test(conditions.success_if, "_successIf"):
-                return SUCCESS
-            if conditions.skip_if is not None and test(conditions.skip_if, "_skipIf"):
-                return SKIPPED
-            if conditions.while_ is not None and not test(conditions.while_, "_while"):
-                return SKIPPED
-        elif (
-            status is RUNNING
-            and conditions.while_ is not None
-            and not test(conditions.while_, "_while")
-        ):
-            self.halt_node()
-            return SKIPPED
-        return None
-
     def _test(self, script: Script, attribute: str) -> bool:
         """The truth of a pre-condition; an error is this node's, located at ``attribute``."""
+        config = self.config
         try:
-            return to_bool(script(self.config.blackboard, self.config.enums))
+            value = script(config.blackboard, config.enums)
+            # to_bool's first case inline: a comparison or a logic operator gives 1.0 / 0.0.
+            if type(value) is float and value >= 0.0:
+                return value != 0.0
+            return to_bool(value)
         except Exception as exc:
             raise self._script_failed(exc, script, attribute) from exc
 
     def _run_script(self, script: Script, attribute: str | None = None) -> None:
-        """Run a post-condition (or ``_onHalted``) script. With its ``attribute``, an error is
-        wrapped as this node's and located there; without, it propagates as it is."""
+        """Run an ``_onHalted`` script (the post-conditions are called inline). With its
+        ``attribute``, an error is wrapped as this node's and located there; without, it
+        propagates as it is."""
         if attribute is None:
             script(self.config.blackboard, self.config.enums)
             return
