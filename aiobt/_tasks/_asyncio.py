@@ -9,6 +9,14 @@ task eagerly itself; on 3.11 the same is done here: the task is created, made th
 current task while the body takes its first step, and handed the rest through ``_Resume``.
 On 3.10, whose tasks cannot take an outside context, the tick waits for the first step
 instead (a trip through the loop).
+
+The run's cancel scope is made by its halt, not entered by the task: entering and leaving
+an anyio scope costs more than the task itself, and most actions are never halted. The halt
+puts the new scope at the root of the task's anyio scopes, where one entered first thing
+in the task would be (``_root_scope``), then cancels it: the action sees exactly what an
+entered scope would give it (anyio's level cancellation, its own shields honoured). That
+uses anyio's asyncio internals, checked at import; without them the task enters its scope
+itself (``action_body``), as on trio.
 """
 
 from __future__ import annotations
@@ -18,28 +26,89 @@ __all__ = ("AsyncioActionTasks",)
 import asyncio
 import collections.abc
 import contextvars
+import importlib
 import sys
 from collections.abc import Coroutine, Generator
 from typing import Any
 
+import anyio
+
 from ._base import ActionRun, ActionTasks
-from ._body import action_body
+from ._body import action_body, scopeless_action_body
+
+
+def _anyio_internals() -> Any:
+    """anyio's asyncio backend module, if it has what ``_root_scope`` relies on; else None."""
+    try:
+        module = importlib.import_module("anyio._backends._asyncio")
+        scope = module.CancelScope()
+        state = module.TaskState(None, scope)
+        states = module._task_states
+    except (ImportError, AttributeError, TypeError):  # pragma: no cover - another anyio
+        return None
+    needed = ("_host_task", "_tasks", "_child_scopes", "_parent_scope", "cancel")
+    if all(hasattr(scope, name) for name in needed) and hasattr(state, "cancel_scope"):
+        return module if hasattr(states, "get") else None
+    return None  # pragma: no cover
+
+
+_ANYIO_ASYNCIO: Any = _anyio_internals()
+#: Whether halts create the run's scope (see the module doc); tests turn it off to run the
+#: other way.
+LAZY_SCOPES = _ANYIO_ASYNCIO is not None
 
 
 class AsyncioActionTasks(ActionTasks):
     def __init__(self) -> None:
         super().__init__()
         self._loop = asyncio.get_running_loop()
+        self._lazy = LAZY_SCOPES
 
     def start(self, run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
         self._track(run)
-        body = action_body(run, coro)
+        body = scopeless_action_body(run, coro) if self._lazy else action_body(run, coro)
         if sys.version_info >= (3, 12):
             run.task = asyncio.Task(body, loop=self._loop, name=run.name, eager_start=True)
         elif sys.version_info >= (3, 11):
             run.task = _start_eagerly(self._loop, body, run.name)
         else:
             run.task = self._loop.create_task(body, name=run.name)
+
+    def cancel(self, run: ActionRun) -> None:
+        if not self._lazy:
+            super().cancel(run)
+            return
+        task = run.task
+        # A task that has not taken its first step (3.10) sees ``run.halted`` when it does.
+        if run.started and isinstance(task, asyncio.Task) and not task.done():
+            scope = run.scope
+            if scope is None:
+                scope = run.scope = _root_scope(task)
+            scope.cancel(run.cancel_reason)
+
+
+def _root_scope(task: asyncio.Task[Any]) -> anyio.CancelScope:
+    """A new anyio scope, made the outermost of ``task``'s as if the task had entered it
+    first thing: the scopes the task has entered (and enters from now on) are inside it,
+    and cancelling it cancels the task through them."""
+    scope: Any = _ANYIO_ASYNCIO.CancelScope()  # anyio's asyncio class, internals and all
+    scope._host_task = task  # cancel() delivers to a scope's host task
+    states = _ANYIO_ASYNCIO._task_states
+    state = states.get(task)
+    if state is None:
+        states[task] = _ANYIO_ASYNCIO.TaskState(None, scope)
+        scope._tasks.add(task)
+    elif state.cancel_scope is None:
+        state.cancel_scope = scope
+        scope._tasks.add(task)
+    else:  # inside scopes of its own: ours goes around the outermost one
+        outermost = state.cancel_scope
+        while outermost._parent_scope is not None:
+            outermost = outermost._parent_scope
+        outermost._parent_scope = scope
+        scope._child_scopes.add(outermost)
+    result: anyio.CancelScope = scope
+    return result
 
 
 if sys.version_info < (3, 12):  # pragma: no cover - exercised on 3.10 and 3.11 only

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ("ActionRun", "ActionTasks", "NamedNode")
+__all__ = ("ActionRun", "ActionTasks", "NamedNode", "task_name")
 
 import asyncio
 import math
@@ -31,9 +31,9 @@ class ActionRun:
 
     __slots__ = (
         "_end_waiters",
+        "_reason",
         "_start_waiters",
         "abandoned",
-        "cancel_reason",
         "done",
         "error",
         "fatal",
@@ -44,19 +44,27 @@ class ActionRun:
         "name",
         "node",
         "on_done",
+        "owner",
         "scope",
         "started",
         "task",
         "value",
     )
 
-    def __init__(self, node: NamedNode, on_done: Callable[[ActionRun], None] | None) -> None:
+    def __init__(
+        self,
+        node: NamedNode,
+        on_done: Callable[[ActionRun], None] | None,
+        name: str | None = None,
+    ) -> None:
         self.node = node
         #: Called once, in the task, when the task has ended (however it ended).
         self.on_done = on_done
-        self.name = f"aiobt action {node.full_path!r}"
-        #: The reason the tree's halt gives its cancellation, to tell it from others.
-        self.cancel_reason = f"aiobt halted {self.name} #{id(self):x}"
+        #: The task's name (a node that starts many runs passes the one it keeps).
+        self.name = task_name(node) if name is None else name
+        self._reason: str | None = None
+        #: The ActionTasks that started it (it leaves their ``live`` set when it ends).
+        self.owner: ActionTasks | None = None
         #: The coroutine ran its first step (it suspended, or it ended).
         self.started = False
         #: The task ended; then exactly one of value/error/fatal/interrupted/halted tells how.
@@ -86,6 +94,15 @@ class ActionRun:
         self._start_waiters: list[Callable[[], None]] | None = None
         self._end_waiters: list[Callable[[], None]] | None = None
 
+    @property
+    def cancel_reason(self) -> str:
+        """The reason the tree's halt gives its cancellation, to tell it from others (made
+        when first asked for: most runs are never halted)."""
+        reason = self._reason
+        if reason is None:
+            reason = self._reason = f"aiobt halted {self.name} #{id(self):x}"
+        return reason
+
     def first_step_done(self) -> None:
         if not self.started:
             self.started = True
@@ -94,9 +111,14 @@ class ActionRun:
 
     def finish(self) -> None:
         self.done = True
-        self.first_step_done()
-        _call_all(self._end_waiters)
-        self._end_waiters = None
+        if not self.started:
+            self.first_step_done()
+        if self._end_waiters is not None:
+            _call_all(self._end_waiters)
+            self._end_waiters = None
+        owner = self.owner
+        if owner is not None:
+            owner.live.discard(self)
         on_done = self.on_done
         if on_done is not None:
             on_done(self)
@@ -116,9 +138,9 @@ class ActionRun:
     def cancel(self) -> None:
         """Ask the task to stop: its own cancel scope is cancelled (shields are honoured)."""
         self.halted = True
-        scope = self.scope
-        if scope is not None:
-            scope.cancel(self.cancel_reason)
+        owner = self.owner
+        if owner is not None and not self.done:
+            owner.cancel(self)
 
     def timeout_error(self, halt_timeout: float) -> HaltTimeoutError:
         node = self.node
@@ -171,6 +193,11 @@ async def wait_runs(runs: list[ActionRun], limit: float, *, started: bool = Fals
         raise held
 
 
+def task_name(node: NamedNode) -> str:
+    """The name of the task that runs ``node``'s action."""
+    return f"aiobt action {node.full_path!r}"
+
+
 def _call_all(callbacks: list[Callable[[], None]] | None) -> None:
     if callbacks:
         for callback in callbacks:
@@ -188,18 +215,16 @@ class ActionTasks(ABC):
     def start(self, run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
         """Start ``coro`` in a task of the tree's scope; ``run`` follows it."""
 
+    def cancel(self, run: ActionRun) -> None:
+        """Cancel the scope the run's task entered (``run.cancel()`` calls this)."""
+        scope = run.scope
+        if scope is not None:
+            scope.cancel(run.cancel_reason)
+
     def _track(self, run: ActionRun) -> None:
-        """Keep ``run`` in ``live`` until its task ends."""
-        live = self.live
-        live.add(run)
-        on_done = run.on_done
-
-        def finished(ended: ActionRun) -> None:
-            live.discard(ended)
-            if on_done is not None:
-                on_done(ended)
-
-        run.on_done = finished
+        """Keep ``run`` in ``live`` until its task ends (``ActionRun.finish``)."""
+        run.owner = self
+        self.live.add(run)
 
     async def wait_started(self, run: ActionRun) -> None:
         """Wait until the coroutine took its first step (non-eager backends)."""

@@ -1,9 +1,13 @@
-"""The task body every coroutine action runs in, whatever the backend."""
+"""The task body every coroutine action runs in: ``action_body`` enters the run's cancel
+scope itself; ``scopeless_action_body`` (asyncio) leaves that to a halt, which creates the
+scope only then (``_asyncio.py``): most actions are never halted, and entering and leaving
+an anyio scope costs more than the task itself."""
 
 from __future__ import annotations
 
-__all__ = ("action_body",)
+__all__ = ("action_body", "scopeless_action_body")
 
+import asyncio
 from collections.abc import Coroutine, Generator
 from typing import Any
 
@@ -72,6 +76,18 @@ def _is_halt(run: ActionRun, exc: object) -> bool:
     return bool(args) and isinstance(args[0], str) and args[0].endswith(marker)
 
 
+def _is_own_halt(run: ActionRun, exc: BaseException) -> bool:
+    """Whether a cancellation that ends the task is the run's halt: the halt's own, or one
+    raised while handling it (code that catches a cancellation and raises a new one), as
+    anyio's scope sees it."""
+    seen: BaseException | None = exc
+    while isinstance(seen, asyncio.CancelledError):
+        if _is_halt(run, seen):
+            return True
+        seen = seen.__context__
+    return False
+
+
 def _abandon(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
     """Close a coroutine that outlived its halt timeout: its ``finally`` blocks run (an
     ``await`` in them fails), then the task ends."""
@@ -86,8 +102,7 @@ def _abandon(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
 async def action_body(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
     """Run the action in its own cancel scope and keep how it ended on ``run``."""
     try:
-        if run.halted:  # halted before its task even started: it never runs
-            coro.close()
+        if _halted_before_start(run, coro):
             return
         with anyio.CancelScope() as scope:
             run.scope = scope
@@ -101,10 +116,44 @@ async def action_body(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None
             # Cancelled from outside (the caller's scope, the scope exit): no result.
             run.interrupted = True
             raise
-        # KeyboardInterrupt, SystemExit: kept for the tree, which halts everything, then
-        # raises it as it is; raising it here would end the event loop or leave an
-        # exception group.
-        run.fatal = exc
+        _keep_fatal(run, exc)
     finally:
         run.scope = None
         run.finish()
+
+
+async def scopeless_action_body(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
+    """``action_body`` for a task whose scope a halt creates (asyncio): the halt's
+    cancellation, which the scope would have caught, ends the run here as halted."""
+    try:
+        if _halted_before_start(run, coro):
+            return
+        run.value = await _Forward(run, coro)
+        if run.halted:
+            run.value = None
+    except Exception as exc:
+        run.error = exc
+    except asyncio.CancelledError as exc:
+        if not (run.halted and _is_own_halt(run, exc)):
+            run.interrupted = True  # cancelled natively, from outside: no result
+            raise
+        run.value = None
+    except BaseException as exc:
+        _keep_fatal(run, exc)
+    finally:
+        run.finish()
+
+
+def _halted_before_start(run: ActionRun, coro: Coroutine[Any, Any, object]) -> bool:
+    """A task halted before it took its first step (trio, 3.10) never runs its action."""
+    if run.halted:
+        coro.close()
+        return True
+    return False
+
+
+def _keep_fatal(run: ActionRun, exc: BaseException) -> None:
+    """KeyboardInterrupt, SystemExit: kept for the tree, which halts everything, then
+    raises it as it is; raising it here would end the event loop or leave an exception
+    group."""
+    run.fatal = exc

@@ -12,6 +12,7 @@ from collections.abc import Callable, Coroutine
 from typing import Any, ClassVar
 
 from .._tasks import ActionRun
+from .._tasks._base import task_name
 from ..errors import LogicError
 from ..status import NodeStatus
 from .leaf import ActionNodeBase, to_status
@@ -101,6 +102,8 @@ class CoroActionNode(ActionNodeBase):
         super().__init__(name, config)
         self._function = function
         self._run: ActionRun | None = None
+        #: The name of every task this node starts (made at its first start).
+        self._task_name: str | None = None
 
     async def run(self) -> object:
         """The action. Default: the registered function, called with this node."""
@@ -119,7 +122,10 @@ class CoroActionNode(ActionNodeBase):
             context = self._context
             if context is None:
                 raise LogicError(f"coroutine action '{self.full_path}' is not part of a tree")
-            run = self._run = ActionRun(self, self._task_ended)
+            name = self._task_name
+            if name is None:
+                name = self._task_name = task_name(self)
+            run = self._run = ActionRun(self, self._task_ended, name)
             coro = self._coroutine()
             try:
                 context.start_action(run, coro)
