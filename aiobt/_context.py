@@ -174,6 +174,10 @@ class TreeContext:
 
     def emit_wake_up(self) -> None:
         """Ask the tree to tick again as soon as possible."""
+        if self.wake_flag:
+            # Asked for already: the waiting loop's event was set then (it is made only
+            # while the flag is down). 10,000 timers firing together ask once.
+            return
         self.wake_flag = True
         event = self._wake_event
         if event is not None:

@@ -34,7 +34,7 @@ from typing import Any
 import anyio
 
 from ._base import ActionRun, ActionTasks
-from ._body import action_body, scopeless_action_body
+from ._body import ScopelessBody, action_body
 
 
 def _anyio_internals() -> Any:
@@ -66,7 +66,7 @@ class AsyncioActionTasks(ActionTasks):
 
     def start(self, run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
         self._track(run)
-        body = scopeless_action_body(run, coro) if self._lazy else action_body(run, coro)
+        body = ScopelessBody(run, coro) if self._lazy else action_body(run, coro)
         if sys.version_info >= (3, 12):
             run.task = asyncio.Task(body, loop=self._loop, name=run.name, eager_start=True)
         elif sys.version_info >= (3, 11):
@@ -114,20 +114,22 @@ def _root_scope(task: asyncio.Task[Any]) -> anyio.CancelScope:
 if sys.version_info < (3, 12):  # pragma: no cover - exercised on 3.10 and 3.11 only
 
     def _start_eagerly(
-        loop: asyncio.AbstractEventLoop, body: Coroutine[Any, Any, None], name: str
+        loop: asyncio.AbstractEventLoop,
+        body: ScopelessBody | Coroutine[Any, Any, None],
+        name: str,
     ) -> asyncio.Task[None]:
         """What ``eager_start=True`` does on 3.12: the body's first step, now."""
         from asyncio.tasks import _enter_task, _leave_task
 
         context = contextvars.copy_context()
-        resume = _Resume(body)
-        task = loop.create_task(resume, name=name, context=context)  # type: ignore[call-arg]
+        stepped = body if isinstance(body, ScopelessBody) else _Resume(body)
+        task = loop.create_task(stepped, name=name, context=context)  # type: ignore[call-arg]
         current = asyncio.current_task(loop)
         if current is not None:
             _leave_task(loop, current)
         _enter_task(loop, task)
         try:
-            context.run(resume.first_step)
+            context.run(stepped.first_step)
         finally:
             _leave_task(loop, task)
             if current is not None:

@@ -1,13 +1,14 @@
 """The task body every coroutine action runs in: ``action_body`` enters the run's cancel
-scope itself; ``scopeless_action_body`` (asyncio) leaves that to a halt, which creates the
+scope itself; ``ScopelessBody`` (asyncio) leaves that to a halt, which creates the
 scope only then (``_asyncio.py``): most actions are never halted, and entering and leaving
 an anyio scope costs more than the task itself."""
 
 from __future__ import annotations
 
-__all__ = ("action_body", "scopeless_action_body")
+__all__ = ("ScopelessBody", "action_body")
 
 import asyncio
+import collections.abc
 from collections.abc import Coroutine, Generator
 from typing import Any
 
@@ -122,26 +123,97 @@ async def action_body(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None
         run.finish()
 
 
-async def scopeless_action_body(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
-    """``action_body`` for a task whose scope a halt creates (asyncio): the halt's
-    cancellation, which the scope would have caught, ends the run here as halted."""
-    try:
-        if _halted_before_start(run, coro):
-            return
-        run.value = await _Forward(run, coro)
-        if run.halted:
+class ScopelessBody(collections.abc.Coroutine):  # type: ignore[type-arg]
+    """The task of an asyncio action whose scope a halt creates: ``action_body`` and
+    ``_Forward`` in one object the task drives itself (one object and one Python frame per
+    step instead of three). The halt's cancellation, which the scope would have caught,
+    ends the run here as halted.
+
+    ``first_step()`` may take the first step before the task does (3.11's eager start):
+    the task's first ``send`` then hands it what that step yielded."""
+
+    __slots__ = ("_coro", "_error", "_first", "_prestepped", "_run")
+
+    def __init__(self, run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
+        self._run = run
+        self._coro = coro
+        self._prestepped = False
+        self._first: object = None
+        self._error: BaseException | None = None
+
+    def first_step(self) -> None:
+        """The first step, outside the task's own first step (which is then a no-op)."""
+        try:
+            self._first = self.send(None)
+        except StopIteration:
+            pass  # the run has ended: the task's first send ends it too
+        except BaseException as exc:  # a native cancellation: the task raises it
+            self._error = exc
+        self._prestepped = True
+
+    def send(self, value: object) -> object:
+        if self._prestepped:
+            self._prestepped = False
+            first, self._first = self._first, None
+            error, self._error = self._error, None
+            if error is not None:
+                raise error
+            if self._run.done:
+                raise StopIteration
+            return first
+        run = self._run
+        if not run.started:
+            if _halted_before_start(run, self._coro):
+                run.finish()
+                raise StopIteration
+            yielded = self._step(None, None)
+            run.first_step_done()
+            return yielded
+        return self._step(value, None)
+
+    def throw(self, typ: Any, val: Any = None, tb: Any = None) -> object:
+        exc = typ if val is None and isinstance(typ, BaseException) else val
+        if not isinstance(exc, BaseException):
+            exc = typ() if val is None else typ(val)
+        self._prestepped = False
+        run = self._run
+        if run.done:
+            raise exc
+        if run.given_up and _is_halt(run, exc):
+            _abandon(run, self._coro)
+            run.finish()
+            raise StopIteration
+        return self._step(None, exc)
+
+    def close(self) -> None:
+        self._coro.close()
+        if not self._run.done:
+            self._run.finish()
+
+    def __await__(self) -> Generator[Any, Any, None]:
+        raise TypeError("ScopelessBody is driven by its task only")
+
+    def _step(self, value: object, exc: BaseException | None) -> object:
+        """One step of the action; when it ends, how it ended is kept and the task ends."""
+        run = self._run
+        try:
+            if exc is None:
+                return self._coro.send(value)
+            return self._coro.throw(exc)
+        except StopIteration as stop:
+            run.value = None if run.halted else stop.value
+        except Exception as error:
+            run.error = error
+        except asyncio.CancelledError as cancelled:
+            if not (run.halted and _is_own_halt(run, cancelled)):
+                run.interrupted = True  # cancelled natively, from outside: no result
+                run.finish()
+                raise
             run.value = None
-    except Exception as exc:
-        run.error = exc
-    except asyncio.CancelledError as exc:
-        if not (run.halted and _is_own_halt(run, exc)):
-            run.interrupted = True  # cancelled natively, from outside: no result
-            raise
-        run.value = None
-    except BaseException as exc:
-        _keep_fatal(run, exc)
-    finally:
+        except BaseException as fatal:
+            _keep_fatal(run, fatal)
         run.finish()
+        raise StopIteration
 
 
 def _halted_before_start(run: ActionRun, coro: Coroutine[Any, Any, object]) -> bool:
