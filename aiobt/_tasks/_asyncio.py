@@ -81,10 +81,9 @@ class AsyncioActionTasks(ActionTasks):
         task = run.task
         # A task that has not taken its first step (3.10) sees ``run.halted`` when it does.
         if run.started and isinstance(task, asyncio.Task) and not task.done():
-            scope = run.scope
-            if scope is None:
-                scope = run.scope = _root_scope(task)
-            scope.cancel(run.cancel_reason)
+            if run.scope is None:
+                run.scope = _root_scope(task)
+            run.scope.cancel(run.cancel_reason)
 
 
 def _root_scope(task: asyncio.Task[Any]) -> anyio.CancelScope:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ("ActionRun", "ActionTasks", "NamedNode", "task_name")
+__all__ = ("ActionRun", "ActionTasks", "NamedNode", "RunScope", "task_name")
 
 import asyncio
 import math
@@ -24,6 +24,14 @@ class NamedNode(Protocol):
     def registration_id(self) -> str: ...
     @property
     def name(self) -> str: ...
+
+
+class RunScope(Protocol):
+    """The cancel scope of a run: anyio's, or trio's own on trio."""
+
+    @property
+    def cancelled_caught(self) -> bool: ...
+    def cancel(self, reason: str | None = None) -> None: ...
 
 
 class ActionRun:
@@ -87,7 +95,7 @@ class ActionRun:
         self.abandoned = False
         #: The tick that started it is waiting for its first step: don't wake the tree.
         self.inline = False
-        self.scope: anyio.CancelScope | None = None
+        self.scope: RunScope | None = None
         #: The backend's task object. asyncio keeps only weak references to its tasks: this
         #: one (``ActionTasks.live`` holds the run) keeps a pending task from being collected.
         self.task: object = None

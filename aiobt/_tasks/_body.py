@@ -9,7 +9,7 @@ __all__ = ("ScopelessBody", "action_body")
 
 import asyncio
 import collections.abc
-from collections.abc import Coroutine, Generator
+from collections.abc import Callable, Coroutine, Generator
 from typing import Any
 
 import anyio
@@ -100,12 +100,18 @@ def _abandon(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
             run.error = exc
 
 
-async def action_body(run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
-    """Run the action in its own cancel scope and keep how it ended on ``run``."""
+async def action_body(
+    run: ActionRun,
+    coro: Coroutine[Any, Any, object],
+    new_scope: Callable[[], Any] = anyio.CancelScope,
+) -> None:
+    """Run the action in its own cancel scope and keep how it ended on ``run``.
+
+    ``new_scope`` makes that scope: anyio's, or on trio trio's own (what anyio's wraps)."""
     try:
         if _halted_before_start(run, coro):
             return
-        with anyio.CancelScope() as scope:
+        with new_scope() as scope:
             run.scope = scope
             run.value = await _Forward(run, coro)
         if scope.cancelled_caught or run.halted:
