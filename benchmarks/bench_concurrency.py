@@ -10,7 +10,8 @@ For N = 1,000 and 10,000 children of one Parallel, the wall time to completion o
     node, so only for N = 1,000);
   - coroutine actions awaiting a random duration in [0, 1) s (the tree woken thousands of
     times at scattered moments): the process CPU time, against bare asyncio tasks;
-then the wall time to halt all N 5 ms after the start, and the process CPU time while 1,000
+then the wall time to halt all N (sleeping 60 s) 5 ms after the start, and the process CPU
+time while 1,000
 armed Timeouts wait 1 s (against BT.CPP, which polls).
 
 Every row is the best of ``--rounds`` rounds; aiobt and its peer take turns within each
@@ -83,9 +84,16 @@ class Row:
         return {**asdict(self), "ratio": self.ratio}
 
 
+#: What the halted children sleep: long enough that every one is still waiting when the
+#: halt comes, however long the first tick took.
+HALTED_SLEEP = 60.0
+
+
 def _durations(n: int, kind: str) -> list[float]:
     rng = random.Random(SEED)
-    return [rng.random() for _ in range(n)] if kind == "random" else [SLEEP] * n
+    if kind == "random":
+        return [rng.random() for _ in range(n)]
+    return [HALTED_SLEEP if kind.endswith("-halted") else SLEEP] * n
 
 
 def _xml(n: int, leaf: str) -> str:
@@ -155,8 +163,9 @@ def asyncio_halt(durations: list[float]) -> float:
 # -- aiobt ----------------------------------------------------------------------------------------
 def _aiobt_tree(n: int, kind: str, sleep: str = "anyio.sleep") -> aiobt.Tree:
     factory = aiobt.BehaviorTreeFactory()
-    if kind == "sleep-node":
-        return factory.create_tree_from_text(_xml(n, f'<Sleep msec="{int(SLEEP * 1000)}"/>'))
+    if kind.startswith("sleep-node"):
+        msec = int(_durations(1, kind)[0] * 1000)
+        return factory.create_tree_from_text(_xml(n, f'<Sleep msec="{msec}"/>'))
     durations = iter(_durations(n, kind))
     sleep_function = SLEEPS[sleep]
 
@@ -189,7 +198,7 @@ def aiobt_complete(
 
 
 def aiobt_halt(n: int, kind: str) -> float:
-    tree = _aiobt_tree(n, kind)
+    tree = _aiobt_tree(n, f"{kind}-halted")
 
     async def main() -> float:
         async with tree:
@@ -398,7 +407,7 @@ def halt_rows(rounds: int) -> list[Row]:
             f"asyncio: halt {n:,} {label} 5 ms after the start, wall",
             rounds,
             partial(aiobt_halt, n, kind),
-            partial(asyncio_halt, [SLEEP] * n),
+            partial(asyncio_halt, [HALTED_SLEEP] * n),
             "cancelling bare asyncio tasks",
         )
         for kind, label in (("10ms", "coroutine actions"), ("sleep-node", "<Sleep msec=10/>"))

@@ -46,7 +46,15 @@ def _anyio_internals() -> Any:
         states = module._task_states
     except (ImportError, AttributeError, TypeError):  # pragma: no cover - another anyio
         return None
-    needed = ("_host_task", "_tasks", "_child_scopes", "_parent_scope", "cancel")
+    needed = (
+        "_host_task",
+        "_tasks",
+        "_child_scopes",
+        "_parent_scope",
+        "_cancel_called",
+        "_cancel_reason",
+        "_deliver_cancellation",
+    )
     if all(hasattr(scope, name) for name in needed) and hasattr(state, "cancel_scope"):
         return module if hasattr(states, "get") else None
     return None  # pragma: no cover
@@ -83,7 +91,9 @@ class AsyncioActionTasks(ActionTasks):
         if run.started and isinstance(task, asyncio.Task) and not task.done():
             if run.scope is None:
                 run.scope = _root_scope(task)
-            run.scope.cancel(run.cancel_reason)
+                _cancel_quietly(run.scope, run.cancel_reason)
+            else:
+                run.scope.cancel(run.cancel_reason)
 
 
 def _root_scope(task: asyncio.Task[Any]) -> anyio.CancelScope:
@@ -108,6 +118,16 @@ def _root_scope(task: asyncio.Task[Any]) -> anyio.CancelScope:
         scope._child_scopes.add(outermost)
     result: anyio.CancelScope = scope
     return result
+
+
+def _cancel_quietly(scope: Any, reason: str) -> None:
+    """``scope.cancel(reason)`` for a new scope (no deadline, never cancelled), without
+    the repr of the halting task that anyio puts in the message (most of a halt's cost
+    when thousands of actions are halted together). anyio knows its cancellation by the
+    message's start; the halt knows its own by the end."""
+    scope._cancel_called = True
+    scope._cancel_reason = f"Cancelled via cancel scope {id(scope):x}; reason: {reason}"
+    scope._deliver_cancellation(scope)
 
 
 if sys.version_info < (3, 12):  # pragma: no cover - exercised on 3.10 and 3.11 only
