@@ -9,6 +9,14 @@ task eagerly itself; on 3.11 the same is done here: the task is created, made th
 current task while the body takes its first step, and handed the rest through ``_Resume``.
 On 3.10, whose tasks cannot take an outside context, the tick waits for the first step
 instead (a trip through the loop).
+
+The run's cancel scope is made by its halt, not entered by the task: entering and leaving
+an anyio scope costs more than the task itself, and most actions are never halted. The halt
+puts the new scope at the root of the task's anyio scopes, where one entered first thing
+in the task would be (``_root_scope``), then cancels it: the action sees exactly what an
+entered scope would give it (anyio's level cancellation, its own shields honoured). That
+uses anyio's asyncio internals, checked at import; without them the task enters its scope
+itself (``action_body``), as on trio.
 """
 
 from __future__ import annotations
@@ -18,22 +26,55 @@ __all__ = ("AsyncioActionTasks",)
 import asyncio
 import collections.abc
 import contextvars
+import importlib
 import sys
 from collections.abc import Coroutine, Generator
 from typing import Any
 
+import anyio
+
 from ._base import ActionRun, ActionTasks
-from ._body import action_body
+from ._body import ScopelessBody, action_body
+
+
+def _anyio_internals() -> Any:
+    """anyio's asyncio backend module, if it has what ``_root_scope`` relies on; else None."""
+    try:
+        module = importlib.import_module("anyio._backends._asyncio")
+        scope = module.CancelScope()
+        state = module.TaskState(None, scope)
+        states = module._task_states
+    except (ImportError, AttributeError, TypeError):  # pragma: no cover - another anyio
+        return None
+    needed = (
+        "_host_task",
+        "_tasks",
+        "_child_scopes",
+        "_parent_scope",
+        "_cancel_called",
+        "_cancel_reason",
+        "_deliver_cancellation",
+    )
+    if all(hasattr(scope, name) for name in needed) and hasattr(state, "cancel_scope"):
+        return module if hasattr(states, "get") else None
+    return None  # pragma: no cover
+
+
+_ANYIO_ASYNCIO: Any = _anyio_internals()
+#: Whether halts create the run's scope (see the module doc); tests turn it off to run the
+#: other way.
+LAZY_SCOPES = _ANYIO_ASYNCIO is not None
 
 
 class AsyncioActionTasks(ActionTasks):
     def __init__(self) -> None:
         super().__init__()
         self._loop = asyncio.get_running_loop()
+        self._lazy = LAZY_SCOPES
 
     def start(self, run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
         self._track(run)
-        body = action_body(run, coro)
+        body = ScopelessBody(run, coro) if self._lazy else action_body(run, coro)
         if sys.version_info >= (3, 12):
             run.task = asyncio.Task(body, loop=self._loop, name=run.name, eager_start=True)
         elif sys.version_info >= (3, 11):
@@ -41,24 +82,73 @@ class AsyncioActionTasks(ActionTasks):
         else:
             run.task = self._loop.create_task(body, name=run.name)
 
+    def cancel(self, run: ActionRun) -> None:
+        if not self._lazy:
+            super().cancel(run)
+            return
+        task = run.task
+        # A task that has not taken its first step (3.10) sees ``run.halted`` when it does.
+        if run.started and isinstance(task, asyncio.Task) and not task.done():
+            if run.scope is None:
+                run.scope = _root_scope(task)
+                _cancel_quietly(run.scope, run.cancel_reason)
+            else:
+                run.scope.cancel(run.cancel_reason)
+
+
+def _root_scope(task: asyncio.Task[Any]) -> anyio.CancelScope:
+    """A new anyio scope, made the outermost of ``task``'s as if the task had entered it
+    first thing: the scopes the task has entered (and enters from now on) are inside it,
+    and cancelling it cancels the task through them."""
+    scope: Any = _ANYIO_ASYNCIO.CancelScope()  # anyio's asyncio class, internals and all
+    scope._host_task = task  # cancel() delivers to a scope's host task
+    states = _ANYIO_ASYNCIO._task_states
+    state = states.get(task)
+    if state is None:
+        states[task] = _ANYIO_ASYNCIO.TaskState(None, scope)
+        scope._tasks.add(task)
+    elif state.cancel_scope is None:
+        state.cancel_scope = scope
+        scope._tasks.add(task)
+    else:  # inside scopes of its own: ours goes around the outermost one
+        outermost = state.cancel_scope
+        while outermost._parent_scope is not None:
+            outermost = outermost._parent_scope
+        outermost._parent_scope = scope
+        scope._child_scopes.add(outermost)
+    result: anyio.CancelScope = scope
+    return result
+
+
+def _cancel_quietly(scope: Any, reason: str) -> None:
+    """``scope.cancel(reason)`` for a new scope (no deadline, never cancelled), without
+    the repr of the halting task that anyio puts in the message (most of a halt's cost
+    when thousands of actions are halted together). anyio knows its cancellation by the
+    message's start; the halt knows its own by the end."""
+    scope._cancel_called = True
+    scope._cancel_reason = f"Cancelled via cancel scope {id(scope):x}; reason: {reason}"
+    scope._deliver_cancellation(scope)
+
 
 if sys.version_info < (3, 12):  # pragma: no cover - exercised on 3.10 and 3.11 only
 
     def _start_eagerly(
-        loop: asyncio.AbstractEventLoop, body: Coroutine[Any, Any, None], name: str
+        loop: asyncio.AbstractEventLoop,
+        body: ScopelessBody | Coroutine[Any, Any, None],
+        name: str,
     ) -> asyncio.Task[None]:
         """What ``eager_start=True`` does on 3.12: the body's first step, now."""
         from asyncio.tasks import _enter_task, _leave_task
 
         context = contextvars.copy_context()
-        resume = _Resume(body)
-        task = loop.create_task(resume, name=name, context=context)  # type: ignore[call-arg]
+        stepped = body if isinstance(body, ScopelessBody) else _Resume(body)
+        task = loop.create_task(stepped, name=name, context=context)  # type: ignore[call-arg]
         current = asyncio.current_task(loop)
         if current is not None:
             _leave_task(loop, current)
         _enter_task(loop, task)
         try:
-            context.run(resume.first_step)
+            context.run(stepped.first_step)
         finally:
             _leave_task(loop, task)
             if current is not None:
