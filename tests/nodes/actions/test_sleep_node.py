@@ -9,7 +9,6 @@ On asyncio only lower bounds are checked (the loop may fire up to one clock tick
 from __future__ import annotations
 
 import threading
-import time
 from typing import Any
 
 import anyio
@@ -176,19 +175,18 @@ def test_sleep_msec_that_is_not_a_number_is_a_load_error() -> None:
 
 
 async def test_ten_thousand_sleeps_under_one_parallel_finish_quickly(virtual_time: bool) -> None:
-    """10,000 timers cost 10,000 heap entries and one task: the whole run (10 ms of sleep)
-    takes well under a second of CPU, generous enough for a loaded CI machine."""
+    """10,000 timers cost 10,000 heap entries and no thread (BT.CPP starts one per Sleep):
+    the whole run lasts its 10 ms of sleep. How fast it is, is benchmarks/bench_concurrency.py's
+    business, not a test's."""
     count = 10_000
     factory = aiobt.BehaviorTreeFactory()
-    if factory.registration("Parallel") is None:
-        pytest.skip("Parallel is not registered yet")
     sleeps = '<Sleep msec="10"/>' * count
     tree = factory.create_tree_from_text(wrap(f'<Parallel success_count="-1">{sleeps}</Parallel>'))
-    threads = threading.active_count()
+    before = set(threading.enumerate())  # threads of earlier tests may end meanwhile
     start_virtual = anyio.current_time()
-    start = time.perf_counter()
-    assert await tree.tick_while_running() is SUCCESS
-    cpu = time.perf_counter() - start
-    assert threading.active_count() == threads
-    assert cpu < 1.0
+    async with tree:
+        assert await tree.tick_exactly_once() is RUNNING
+        assert len(tree._context.timers) == count
+        assert set(threading.enumerate()) - before == set()
+        assert await tree.tick_while_running() is SUCCESS
     check_duration(anyio.current_time() - start_virtual, 0.01, virtual_time)
