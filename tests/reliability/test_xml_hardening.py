@@ -30,6 +30,7 @@ import pytest
 
 import aiobt
 from aiobt.xml.reader import ReaderLimits
+from tests.parse_guard import refused_before_parsing
 
 from ._support import wrap
 
@@ -110,9 +111,8 @@ def test_billion_laughs_is_refused_before_any_expansion() -> None:
     xml = f'<?xml version="1.0"?>\n<!DOCTYPE root [<!ENTITY lol0 "lol">{entities}]>\n' + wrap(
         '<SetBlackboard value="&lol9;" output_key="{out}"/>'
     )
-    started = time.perf_counter()
-    error = load_text(xml)
-    assert time.perf_counter() - started < 1.0  # 10^9 "lol"s were never built
+    with refused_before_parsing():  # 10^9 "lol"s were never built
+        error = load_text(xml)
     assert _DTD_REFUSED in str(error)
     assert error.line == 2
 
@@ -122,9 +122,10 @@ def test_quadratic_blowup_is_refused() -> None:
     xml = f'<!DOCTYPE root [<!ENTITY a "{big}">]>' + wrap(
         '<SetBlackboard value="' + "&a;" * 10_000 + '" output_key="{out}"/>'
     )
-    started = time.perf_counter()
-    assert _DTD_REFUSED in str(load_text(xml))
-    assert time.perf_counter() - started < 1.0
+    with refused_before_parsing():  # 10,000 copies of 100 kB were never made
+        error = load_text(xml)
+    assert _DTD_REFUSED in str(error)
+    assert error.line == 1
 
 
 def test_undeclared_entity_without_a_dtd_is_a_syntax_error() -> None:
@@ -206,11 +207,10 @@ def test_external_dtd_over_http_is_refused_without_a_connection(
 ) -> None:
     port = listener.getsockname()[1]
     for url in (f"http://127.0.0.1:{port}/x.dtd", "http://127.0.0.1:1/x.dtd"):
-        started = time.perf_counter()
-        error = load_text(
-            doctype.format(url=url) + wrap('<SetBlackboard value="&x;" output_key="{out}"/>')
-        )
-        assert time.perf_counter() - started < 1.0
+        with refused_before_parsing():  # only the parser could fetch the URL
+            error = load_text(
+                doctype.format(url=url) + wrap('<SetBlackboard value="&x;" output_key="{out}"/>')
+            )
         assert _DTD_REFUSED in str(error)
     assert_never_connected(listener)
 

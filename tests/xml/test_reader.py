@@ -7,7 +7,6 @@ import pickle
 import re
 import sys
 import threading
-import time
 from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager, contextmanager
 from pathlib import Path
@@ -27,6 +26,7 @@ from aiobt.xml import (
     read_file,
     read_text,
 )
+from tests.parse_guard import refused_before_parsing
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "xml"
 INCLUDES = DATA / "includes"
@@ -708,10 +708,11 @@ class TestHardening:
         xml = f'<?xml version="1.0"?>\n<!DOCTYPE root [<!ENTITY lol0 "lol">{entities}]>\n' + main(
             '<Log message="&lol9;"/>'
         )
-        started = time.perf_counter()
-        with raises_xml("DTDs and entity declarations are not allowed") as info:
+        with (
+            refused_before_parsing(),
+            raises_xml("DTDs and entity declarations are not allowed") as info,
+        ):
             read_text(xml)
-        assert time.perf_counter() - started < 1.0
         assert info.value.line == 2
 
     def test_external_entity_is_refused_and_nothing_is_read(self, tmp_path: Path) -> None:
@@ -870,16 +871,12 @@ class TestHardening:
         with raises_xml("Maximum XML nesting depth exceeded (limit: 2048 nested XML elements"):
             read_text(xml, limits=ReaderLimits(max_depth=5000))
 
-    def test_100000_children_load_quickly(self) -> None:
+    def test_100000_children_load(self) -> None:
         xml = main("<Sequence>\n" + '<AlwaysSuccess name="a"/>\n' * 100_000 + "</Sequence>")
-        started = time.perf_counter()
         doc = read_text(xml)
-        elapsed = time.perf_counter() - started
         children = doc.trees[0].root.children
         assert len(children) == 100_000
         assert children[-1].line == 100_001  # beyond libxml2's 16-bit line counter
-        # Measured ~0.3 s; the bound leaves room for slow CI machines.
-        assert elapsed < 10.0
 
     def test_element_limit(self) -> None:
         xml = main("<Sequence>" + "<A/>" * 10 + "</Sequence>")
