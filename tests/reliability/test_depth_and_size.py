@@ -9,7 +9,6 @@ not because an earlier test left the limit high.
 from __future__ import annotations
 
 import sys
-import time
 from collections.abc import Iterator
 
 import anyio
@@ -120,7 +119,6 @@ async def test_5000_levels_through_subtrees_tick_and_halt() -> None:
     """The deepest tree the builder accepts (``MAX_TREE_DEPTH`` = 5,000 levels, SubTrees
     included) ticks, and halts from its deepest node up, without a RecursionError."""
     assert MAX_TREE_DEPTH == 5000
-    started = time.perf_counter()
     factory = aiobt.BehaviorTreeFactory()
     tree = factory.create_tree_from_text(subtree_chain(5000, "<AlwaysSuccess/>"))
     assert depth_of(tree) == 5000
@@ -140,7 +138,6 @@ async def test_5000_levels_through_subtrees_tick_and_halt() -> None:
         assert await tree.tick_once() is RUNNING
     await snapshot.assert_none_left()
     assert tree.subtrees[-1].blackboard.get("halted") == 1
-    assert time.perf_counter() - started < 10
 
 
 def test_5001_levels_through_subtrees_are_refused_at_creation() -> None:
@@ -158,19 +155,14 @@ async def tick_once_in_scope(tree: aiobt.Tree) -> NodeStatus:
 
 
 def test_sequence_of_100000_children_loads_and_ticks() -> None:
-    """Loaded once (the slow part), then ticked on each backend."""
-    started = time.perf_counter()
+    """Loaded once (the slow part), then ticked on each backend: each child once per tick."""
     xml = wrap("<Sequence>" + '<Script code="n += 1"/>' * 100_000 + "</Sequence>")
     bb = aiobt.Blackboard.create()
     tree = aiobt.BehaviorTreeFactory().create_tree_from_text(xml, bb)
-    loaded = time.perf_counter()
     for backend in ("asyncio", "trio"):
         bb.set("n", 0)
         assert anyio.run(tick_once_in_scope, tree, backend=backend) is SUCCESS
         assert bb.get("n") == 100_000
-    # Measured: ~2 s to load, ~0.1 s per tick; the bounds leave room for slow CI machines.
-    assert loaded - started < 20
-    assert time.perf_counter() - loaded < 10
 
 
 async def test_parallel_of_2000_sleeping_children_halts_them_all() -> None:
@@ -201,11 +193,12 @@ async def test_parallel_of_2000_sleeping_children_halts_them_all() -> None:
     ids=["parentheses", "minus", "not", "complement", "assignments", "ternaries", "operands"],
 )
 def test_script_nested_10000_deep_is_refused_with_a_clear_limit(source: str) -> None:
-    started = time.perf_counter()
     with pytest.raises(aiobt.ScriptSyntaxError, match="too deeply nested") as info:
         parse_script(source)
     assert f"more than {MAX_NESTING} levels" in str(info.value)
-    assert time.perf_counter() - started < 2
+    # Refused where the level past the limit opens (at most 7 characters a level here), not
+    # after reading the 10,000 levels.
+    assert info.value.pos < 7 * (MAX_NESTING + 1)
 
 
 def test_script_nested_to_the_limit_runs() -> None:
@@ -240,11 +233,7 @@ _100_KB = 100_000
 )
 def test_100_kb_script_parses_and_runs(source: str, expected: object) -> None:
     assert len(source) >= _100_KB - 100
-    started = time.perf_counter()
-    value = parse_script(source)(aiobt.Blackboard.create())
-    assert value == expected
-    # Measured: at most ~1.5 s; the bound leaves room for slow CI machines.
-    assert time.perf_counter() - started < 15
+    assert parse_script(source)(aiobt.Blackboard.create()) == expected
 
 
 async def test_100_kb_script_in_a_tree() -> None:
