@@ -64,12 +64,12 @@ def check_duration(elapsed: float, expected: float, virtual_time: bool) -> None:
         assert elapsed == pytest.approx(expected, abs=1e-6)
 
 
-async def test_sleep_zero_succeeds_in_the_first_tick() -> None:
+async def test_sleep_zero_succeeds_in_the_first_tick(virtual_time: bool) -> None:
     tree = make_tree('<Sleep msec="0"/>')
     async with tree:
         start = anyio.current_time()
         assert await tree.tick_exactly_once() is SUCCESS
-        assert anyio.current_time() - start < 0.05
+        check_duration(anyio.current_time() - start, 0.0, virtual_time)  # no wait at all
 
 
 async def test_sleep_is_running_until_the_timer_fires(virtual_time: bool) -> None:

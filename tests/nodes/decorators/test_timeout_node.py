@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from typing import Any
 
 import anyio
@@ -11,11 +10,16 @@ import pytest
 import aiobt
 from aiobt import Blackboard, NodeStatus
 from aiobt.nodes.decorators import TimeoutNode
+from tests.loop_probe import counted_loop_steps
 
 from ._helpers import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Leaves, Recorder, statuses, wrap
 from ._timing import anyio_backend, check_duration, virtual_time
 
 __all__ = ("anyio_backend", "virtual_time")  # the fixtures this module uses
+
+#: The loop steps of one ``anyio.sleep`` of the test while nothing else runs: the timer's
+#: callback and the task's wake-up, with room for a backend's bookkeeping.
+MAX_STEPS_OF_ONE_SLEEP = 10
 
 
 def _make(body: str, bb: Blackboard | None = None, *returns: NodeStatus) -> tuple[Any, Leaves]:
@@ -250,16 +254,16 @@ def test_timeout_negative_literal_fails_the_load() -> None:
 
 @pytest.mark.parametrize("anyio_backend", ["asyncio", "trio"])
 async def test_timeout_a_thousand_armed_timeouts_use_no_cpu_while_waiting() -> None:
-    """1,000 armed deadlines are 1,000 heap entries and one sleeping task: waiting in real
-    time costs (almost) no CPU. The bound is loose: 50 ms of CPU for 300 ms of waiting."""
+    """1,000 armed deadlines are 1,000 heap entries and one sleeping task: while they wait,
+    nothing polls them (the loop wakes for the test's own sleep only)."""
     body = "".join(f'<Timeout msec="60000"><A name="a{i}"/></Timeout>' for i in range(1000))
     tree, _ = _make(f'<Parallel success_count="-1" failure_count="1">{body}</Parallel>')
     async with tree:
         assert await tree.tick_exactly_once() is RUNNING
         assert tree._context.timers.entries == 1000
-        cpu = time.process_time()
-        await anyio.sleep(0.3)
-        assert time.process_time() - cpu < 0.05
+        with counted_loop_steps() as steps:
+            await anyio.sleep(0.3)
+        assert steps[0] <= MAX_STEPS_OF_ONE_SLEEP, steps  # a 10 ms poll would be 30 or more
         await tree.halt_tree()
         # Cancelled entries are dropped once they outnumber the live ones.
         assert len(tree._context.timers) == 0
@@ -337,9 +341,8 @@ async def test_timeout_a_thousand_coroutine_children_wait_without_cpu() -> None:
         assert await tree.tick_exactly_once() is RUNNING
         group.start_soon(tree.tick_while_running, None)
         await anyio.sleep(0.05)  # let the 1,000 tasks start and the tree wait
-        # Measured over the wait only: the halt that ends the test costs CPU of its own.
-        cpu = time.process_time()
-        await anyio.sleep(0.3)
-        used = time.process_time() - cpu
+        # Counted over the wait only: the halt that ends the test has steps of its own.
+        with counted_loop_steps() as steps:
+            await anyio.sleep(0.3)
         group.cancel_scope.cancel()
-    assert used < 0.05
+    assert steps[0] <= MAX_STEPS_OF_ONE_SLEEP, steps  # a 10 ms poll would be 30 or more
