@@ -16,6 +16,15 @@ import trio.abc
 
 
 @contextlib.contextmanager
+def _instrumented(instrument: trio.abc.Instrument) -> Iterator[None]:
+    trio.lowlevel.add_instrument(instrument)
+    try:
+        yield
+    finally:
+        trio.lowlevel.remove_instrument(instrument)
+
+
+@contextlib.contextmanager
 def counted_loop_steps() -> Iterator[list[int]]:
     """Count the steps the running loop takes in the block: on asyncio every callback it
     runs (a task step is one), on trio every task step. Yields ``[count]``."""
@@ -26,12 +35,8 @@ def counted_loop_steps() -> Iterator[list[int]]:
             def before_task_step(self, task: trio.lowlevel.Task) -> None:
                 steps[0] += 1
 
-        counter = Counter()
-        trio.lowlevel.add_instrument(counter)
-        try:
+        with _instrumented(Counter()):
             yield steps
-        finally:
-            trio.lowlevel.remove_instrument(counter)
         return
     run = asyncio.Handle._run
 
@@ -57,12 +62,8 @@ def recorded_io_waits() -> Iterator[list[float | None]]:
             def before_io_wait(self, timeout: float) -> None:
                 waits.append(timeout)
 
-        recorder = Recorder()
-        trio.lowlevel.add_instrument(recorder)
-        try:
+        with _instrumented(Recorder()):
             yield waits
-        finally:
-            trio.lowlevel.remove_instrument(recorder)
         return
     selector: Any = asyncio.get_running_loop()._selector  # type: ignore[attr-defined]
     inner = getattr(selector, "_selector", selector)  # aiobt's virtual-time selector wraps one
