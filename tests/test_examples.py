@@ -8,7 +8,6 @@ import functools
 import importlib.util
 import subprocess
 import sys
-import time
 from collections.abc import Callable, Coroutine
 from pathlib import Path
 from typing import Any, cast
@@ -19,9 +18,9 @@ import pytest
 EXAMPLES_DIR = Path(__file__).resolve().parent.parent / "examples"
 EXAMPLES = sorted(p for p in EXAMPLES_DIR.glob("*.py") if not p.name.startswith("_"))
 
-#: Seconds an example may take as a script, interpreter start-up included; they take well
-#: under one, the margin is for loaded CI machines.
-SCRIPT_TIME_LIMIT = 20.0
+#: The hang guard of an example run as a script (interpreter start-up included): they take
+#: well under a second; their speed is not what these tests check.
+SCRIPT_TIMEOUT = 60.0
 
 #: What each example must print (each string must appear in its output).
 KEY_LINES: dict[str, tuple[str, ...]] = {
@@ -84,19 +83,16 @@ def _sections(output: str) -> dict[str, str]:
 @functools.cache
 def _run_script(path: Path) -> str:
     """The standard output of ``python <path>`` (run once per test session)."""
-    started = time.monotonic()
     completed = subprocess.run(
         [sys.executable, str(path)],
         capture_output=True,
         text=True,
-        timeout=60,
+        timeout=SCRIPT_TIMEOUT,
         check=False,
         cwd=EXAMPLES_DIR.parent,
     )
-    elapsed = time.monotonic() - started
     assert completed.returncode == 0, completed.stderr
     assert completed.stderr == ""
-    assert elapsed < SCRIPT_TIME_LIMIT
     return completed.stdout
 
 

@@ -17,6 +17,7 @@ import aiobt
 from aiobt import NodeStatus
 from aiobt.observers import LoggingObserver, StatusChange
 from aiobt.testing import VirtualClock, wrap_main
+from tests.loop_probe import recorded_io_waits
 
 IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
@@ -251,14 +252,14 @@ class TestChanges:
 )
 async def test_observer_timestamps_follow_virtual_time() -> None:
     tree = aiobt.BehaviorTreeFactory().create_tree_from_text(wrap_main('<Sleep msec="10000"/>'))
-    started = time.monotonic()
-    async with tree.changes() as changes:
-        assert await tree.run() is SUCCESS
-        first = changes.receive_nowait()
-        second = changes.receive_nowait()
+    with recorded_io_waits() as waits:
+        async with tree.changes() as changes:
+            assert await tree.run() is SUCCESS
+            first = changes.receive_nowait()
+            second = changes.receive_nowait()
     assert first is not None and second is not None
     assert second.timestamp - first.timestamp == pytest.approx(10.0, abs=1e-3)
-    assert time.monotonic() - started < 5  # virtual seconds, not real ones
+    assert waits and set(waits) == {0}  # virtual seconds: the loop never waited in real time
     assert abs(first.timestamp - time.time()) < 60  # anchored to the wall clock
 
 

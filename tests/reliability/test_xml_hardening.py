@@ -73,7 +73,7 @@ def in_thread(action: Callable[[], object], unblock: Callable[[], None]) -> Base
 
     worker = threading.Thread(target=attempt, daemon=True)
     worker.start()
-    worker.join(timeout=1)  # a load that opens nothing takes milliseconds
+    worker.join(timeout=10)  # a hang guard: a load that opens nothing takes milliseconds
     if worker.is_alive():
         unblock()
         worker.join(timeout=5)

@@ -18,19 +18,16 @@ from aiobt.testing import (
     run_virtual,
     wrap_main,
 )
-
-#: Real seconds a test of minutes of virtual time may take: it takes a few milliseconds; the
-#: margin is for loaded CI machines.
-REAL_TIME_LIMIT = 1.0
+from tests.loop_probe import recorded_io_waits
 
 
 async def test_sleep_takes_no_real_time(virtual_clock: VirtualClock) -> None:
-    started_real = time.perf_counter()
     started = anyio.current_time()
-    await anyio.sleep(3600)
+    with recorded_io_waits() as waits:
+        await anyio.sleep(3600)
     assert anyio.current_time() - started == 3600
     assert virtual_clock.current_time() == anyio.current_time()
-    assert time.perf_counter() - started_real < REAL_TIME_LIMIT
+    assert waits and set(waits) == {0}  # the loop only polled: it never waited in real time
 
 
 async def test_current_virtual_clock_is_the_fixture_clock(virtual_clock: VirtualClock) -> None:
@@ -44,13 +41,13 @@ async def test_timeout_of_30_s_fires_after_exactly_30_virtual_seconds_in_millise
     factory = aiobt.BehaviorTreeFactory()
     drive = register_scripted(factory, "Drive", ScriptedCoroAction, steps=[(3600.0, "SUCCESS")])
     tree = factory.create_tree_from_text(wrap_main('<Timeout msec="30000"><Drive/></Timeout>'))
-    started_real = time.perf_counter()
     started = virtual_clock.current_time()
-    status = await tree.run()
+    with recorded_io_waits() as waits:
+        status = await tree.run()
     assert status is NodeStatus.FAILURE
     assert virtual_clock.current_time() - started == pytest.approx(30.0, abs=1e-9)
     assert drive.only.counters.halts == 1
-    assert time.perf_counter() - started_real < REAL_TIME_LIMIT
+    assert waits and set(waits) == {0}  # no real wait: milliseconds, whatever the machine
 
 
 async def test_delay_and_sleep_nodes_take_their_exact_virtual_durations(
