@@ -40,9 +40,9 @@ def counted_loop_steps() -> Iterator[list[int]]:
         return
     run = asyncio.Handle._run
 
-    def counting_run(handle: asyncio.Handle) -> None:
+    def counting_run(self: asyncio.Handle) -> None:
         steps[0] += 1
-        run(handle)
+        run(self)
 
     asyncio.Handle._run = counting_run  # type: ignore[method-assign]
     try:

@@ -12,7 +12,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from aiobt.xml import reader
+from lxml import etree  # what aiobt.xml.reader parses with
 
 #: Python heap growth a refused document may cause at its peak: the document, its ASCII view,
 #: the error. An expanded billion laughs is gigabytes; 10,000 x ``&a;`` of 100 kB is 1 GB.
@@ -31,8 +31,8 @@ class ParseGuard:
 
 @contextlib.contextmanager
 def refused_before_parsing(max_peak: int = MAX_REFUSAL_PEAK) -> Iterator[ParseGuard]:
-    """The block must neither build nor call lxml's parser in ``aiobt.xml.reader``, nor grow
-    the Python heap by more than ``max_peak`` bytes at its peak: checked when it ends."""
+    """The block must neither build nor call lxml's parser (``aiobt.xml.reader``'s), nor
+    grow the Python heap by more than ``max_peak`` bytes at its peak: checked when it ends."""
     guard = ParseGuard()
 
     def refuse(name: str) -> Callable[..., Any]:
@@ -42,20 +42,20 @@ def refused_before_parsing(max_peak: int = MAX_REFUSAL_PEAK) -> Iterator[ParseGu
 
         return called
 
-    originals = {name: getattr(reader.etree, name) for name in _PARSER_ENTRY_POINTS}
+    originals = {name: getattr(etree, name) for name in _PARSER_ENTRY_POINTS}
     was_tracing = tracemalloc.is_tracing()
     if not was_tracing:
         tracemalloc.start()
     tracemalloc.reset_peak()
     baseline, _ = tracemalloc.get_traced_memory()
     for name in _PARSER_ENTRY_POINTS:
-        setattr(reader.etree, name, refuse(name))
+        setattr(etree, name, refuse(name))
     try:
         yield guard
         guard.peak = tracemalloc.get_traced_memory()[1] - baseline
     finally:
         for name, original in originals.items():
-            setattr(reader.etree, name, original)
+            setattr(etree, name, original)
         if not was_tracing:
             tracemalloc.stop()
     assert guard.parser_calls == []
