@@ -33,9 +33,27 @@ class TrioActionTasks(ActionTasks):
 
             self._start_soon: Callable[..., object] = nursery.start_soon
             self._new_scope: Callable[[], Any] = trio.CancelScope
+            self._trio_scopes = True
         else:  # pragma: no cover - another backend, another anyio
             self._start_soon = task_group.start_soon
             self._new_scope = anyio.CancelScope
+            self._trio_scopes = False
+
+    def cancel(self, run: ActionRun) -> None:
+        scope = run.scope
+        if scope is None:
+            return
+        if self._trio_scopes:
+            trio_scope: Any = scope  # a trio.CancelScope (see __init__)
+            if trio_scope.cancel_called:
+                return
+            # Trio keeps the first reason a scope learns: one inside a scope cancelled before
+            # the halt (the caller's deadline) took that scope's reason, and the task would
+            # never see the halt's. A task the tree gives up on is recognised by the halt's
+            # reason (``_body._is_halt``): without it, its coroutine is never closed and the
+            # scope's exit waits for it for ever.
+            trio_scope._cancel_reason = None
+        scope.cancel(run.cancel_reason)
 
     def start(self, run: ActionRun, coro: Coroutine[Any, Any, object]) -> None:
         self._track(run)

@@ -393,11 +393,6 @@ async def test_cancelled_tick_with_a_stubborn_action_lets_the_cancellation_throu
         await stubborn.ended.wait()
         group.cancel_scope.cancel()
     await snapshot.assert_none_left()
-    if waited_for_the_task and not on_asyncio():
-        # Found when this test's wall-clock bound (which the valve, then at 1 s, passed)
-        # became this check: on trio the halt of a cancelled tick waits until the stubborn
-        # task gives in, with no halt timeout.
-        pytest.xfail("on trio a cancelled tick waits for a stubborn task to give in")
     assert not waited_for_the_task  # the halt timeout bounded the halt the cancellation caused
 
 
