@@ -44,9 +44,6 @@ class SequentialNode(ControlNode):
         self._index = 0
         #: Children skipped in the current run.
         self._skipped = 0
-        #: While ``execute_tick`` walks into a child: the child's index (a scratch value:
-        #: ``_index`` is stored only when the run stops, as the nested calls did).
-        self._walk_index = 0
         #: ``_continue`` and ``_walked``, read on every tick: instance attributes are read
         #: faster than class ones (CPython 3.11 specializes only the former).
         self._proceed = self._continue
@@ -89,7 +86,7 @@ class SequentialNode(ControlNode):
         ``execute_tick`` this one, not one set on the instance (the explorer and the
         recorder wrap it there: that must be called). So on down the chain. When a walked
         node's run stops or ends, its result is applied to its parent (``_parent``, the
-        child at ``_walk_index``), whose loop goes on here; the parent's other children are
+        child at its ``_index``), whose loop goes on here; the parent's other children are
         called. Past ~60 nested calls CPython maps and unmaps a frame-stack chunk on every
         tick; a walked chain costs no frame per level. ``node`` is always the node whose step
         runs, so an error is wrapped as that node's, as the nested calls did.
@@ -124,7 +121,6 @@ class SequentialNode(ControlNode):
                         and child._parent is node
                         and getattr(child.execute_tick, "__func__", None) is _FUSED
                     ):
-                        node._walk_index = index
                         node = child  # type: ignore[assignment]
                         continue
                     result = child.execute_tick()
@@ -195,9 +191,11 @@ class SequentialNode(ControlNode):
                     break
                 if node is self:
                     return result
-                # Back to the parent of the walked node, with its result.
+                # Back to the parent of the walked node, with its result: the parent walked
+                # into the child at its ``_index`` (unchanged since, as the nested calls
+                # kept their place in a local variable).
                 node = node._parent  # type: ignore[assignment]
-                index = node._walk_index
+                index = node._index
                 proceed = node._proceed
                 children = node.children
                 count = len(children)
