@@ -7,15 +7,10 @@ __all__ = ("ForceFailureNode",)
 from typing import ClassVar
 
 from ...status import NodeStatus
-from ..decorator_node import DecoratorNode
-from ..tree_node import TreeNode
-
-RUNNING = NodeStatus.RUNNING
-SUCCESS = NodeStatus.SUCCESS
-FAILURE = NodeStatus.FAILURE
+from ._mapping import MappingDecorator
 
 
-class ForceFailureNode(DecoratorNode):
+class ForceFailureNode(MappingDecorator):
     """Turns a completed child into FAILURE.
 
     - child SUCCESS or FAILURE -> the child is reset, FAILURE;
@@ -35,21 +30,5 @@ class ForceFailureNode(DecoratorNode):
     Halt: halts the child if it is RUNNING and resets it.
     """
 
-    #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
-    _forwards_quiet: ClassVar[bool] = True
-
-    def tick(self) -> NodeStatus:
-        if self.status is not RUNNING:
-            self.set_status(RUNNING)
-        child = self.child
-        result = child.execute_tick()
-        if result is SUCCESS or result is FAILURE:
-            child.reset_status()  # completed: nothing to halt
-            return FAILURE
-        return result
-
-    def _quiet_source(self) -> TreeNode | None:
-        # Forwards the quiet state of a RUNNING child only (a reset child may keep a stale
-        # flag from before its halt).
-        child = self._child
-        return child if child is not None and child.status is RUNNING else None
+    _on_success: ClassVar[NodeStatus] = NodeStatus.FAILURE
+    _on_failure: ClassVar[NodeStatus] = NodeStatus.FAILURE

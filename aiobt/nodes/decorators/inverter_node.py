@@ -6,18 +6,11 @@ __all__ = ("InverterNode",)
 
 from typing import ClassVar
 
-from ...errors import LogicError
 from ...status import NodeStatus
-from ..decorator_node import DecoratorNode
-from ..tree_node import TreeNode
-
-RUNNING = NodeStatus.RUNNING
-SUCCESS = NodeStatus.SUCCESS
-FAILURE = NodeStatus.FAILURE
-SKIPPED = NodeStatus.SKIPPED
+from ._mapping import MappingDecorator
 
 
-class InverterNode(DecoratorNode):
+class InverterNode(MappingDecorator):
     """Swaps SUCCESS and FAILURE of its child.
 
     - child SUCCESS -> the child is reset, FAILURE;
@@ -39,26 +32,6 @@ class InverterNode(DecoratorNode):
     Halt: halts the child if it is RUNNING and resets it.
     """
 
-    #: While RUNNING it only ticks its RUNNING child: quiet when that child is.
-    _forwards_quiet: ClassVar[bool] = True
-
-    def tick(self) -> NodeStatus:
-        if self.status is not RUNNING:
-            self.set_status(RUNNING)
-        child = self.child
-        result = child.execute_tick()
-        if result is SUCCESS:
-            child.reset_status()  # completed: nothing to halt
-            return FAILURE
-        if result is FAILURE:
-            child.reset_status()  # completed: nothing to halt
-            return SUCCESS
-        if result is RUNNING or result is SKIPPED:
-            return result
-        raise LogicError(f"[{self.name}]: A children should not return IDLE")
-
-    def _quiet_source(self) -> TreeNode | None:
-        # Forwards the quiet state of a RUNNING child only (a reset child may keep a stale
-        # flag from before its halt).
-        child = self._child
-        return child if child is not None and child.status is RUNNING else None
+    _on_success: ClassVar[NodeStatus] = NodeStatus.FAILURE
+    _on_failure: ClassVar[NodeStatus] = NodeStatus.SUCCESS
+    _refuses_idle_child: ClassVar[bool] = True

@@ -1,11 +1,14 @@
 """Sequence and Fallback walk down chains of plain Sequences and Fallbacks in one frame
-(``SequentialNode.execute_tick``): the walk must do what nested calls did.
+(``SequentialNode.execute_tick``), and Inverter, ForceSuccess and ForceFailure fuse their
+envelope and tick (``MappingDecorator.execute_tick``): both must do what the nested calls
+of the generic envelope did.
 
-Each differential test runs a deep tree twice: as built (walked), and with the
-``execute_tick`` of every Sequence and Fallback set on the instance, which is never walked:
-every level is then a call, the path the tree took before the walk. What observers saw
-(every change, SKIPPED included, in order), the results, the statuses after each step and
-the errors must be the same."""
+Each differential test runs a deep tree twice: as built, and with the ``execute_tick`` of
+every Sequence and Fallback set on the instance, which is never walked (every level is
+then a call, the path the tree took before the walk), and that of every Inverter,
+ForceSuccess and ForceFailure set to the generic ``DecoratorNode.execute_tick``. What
+observers saw (every change, SKIPPED included, in order), the results, the statuses after
+each step and the errors must be the same."""
 
 from __future__ import annotations
 
@@ -21,6 +24,8 @@ from aiobt import NodeStatus
 from aiobt.nodes.actions.always_success_node import AlwaysSuccessNode
 from aiobt.nodes.controls._sequential import SequentialNode
 from aiobt.nodes.controls.sequence_node import SequenceNode
+from aiobt.nodes.decorator_node import DecoratorNode
+from aiobt.nodes.decorators._mapping import MappingDecorator
 from aiobt.testing import (
     ScriptedAction,
     ScriptedCoroAction,
@@ -77,20 +82,30 @@ class ReturnsIdle(aiobt.SyncActionNode):
         return IDLE
 
 
+class IdleTick(aiobt.SyncActionNode):
+    """An execute_tick of its own that returns IDLE (the envelope would refuse it)."""
+
+    def execute_tick(self) -> NodeStatus:
+        return IDLE
+
+
 def _factory(act: list[str]) -> aiobt.BehaviorTreeFactory:
     factory = aiobt.BehaviorTreeFactory()
     register_scripted(factory, "Act", ScriptedAction, returns=act or ["SUCCESS"])
     register_scripted(factory, "Wait", ScriptedCoroAction, steps=[(100.0, SUCCESS)])
-    for node_type in (Depth, Raises, ReturnsIdle):
+    for node_type in (Depth, Raises, ReturnsIdle, IdleTick):
         factory.register_node_type(node_type.__name__, node_type)
     return factory
 
 
 def _call_every_level(tree: aiobt.Tree) -> None:
-    """Set each Sequence's and Fallback's execute_tick on the instance: none is walked."""
+    """Set each Sequence's and Fallback's execute_tick on the instance: none is walked;
+    each Inverter, ForceSuccess and ForceFailure takes the generic envelope."""
     for node in tree.iter_nodes():
         if isinstance(node, SequentialNode):
             node.execute_tick = functools.partial(type(node).execute_tick, node)  # type: ignore[method-assign]
+        elif isinstance(node, MappingDecorator):
+            node.execute_tick = functools.partial(DecoratorNode.execute_tick, node)  # type: ignore[method-assign]
 
 
 Outcome = tuple[list[str], list[list[str]], list[str]]
@@ -198,6 +213,67 @@ CASES = {
         ["tick"],
         ["FAILURE"],
     ),
+    # Decorators between the levels, with every outcome of their child.
+    "decorators-running": (
+        _chain(
+            "<Act/>",
+            levels=(SEQ, "<Inverter>{}</Inverter>", "<ForceSuccess>{}</ForceSuccess>", FALLBACK),
+        ),
+        ["tick", "tick", "tick", "halt", "tick"],
+        ["RUNNING", "SUCCESS", "FAILURE", "RUNNING"],
+    ),
+    "decorators-mixed": (
+        _chain(
+            "<Act/>",
+            levels=(
+                "<ForceFailure>{}</ForceFailure>",
+                "<Fallback>{}<AlwaysFailure/></Fallback>",
+                "<Inverter>{}</Inverter>",
+                "<Sequence><AlwaysSuccess/>{}</Sequence>",
+            ),
+        ),
+        ["tick", "tick", "tick"],
+        ["SUCCESS", "FAILURE", "RUNNING"],
+    ),
+    "decorators-skipped": (
+        "<Sequence>"
+        + _chain('<Act _skipIf="true"/>', levels=("<Inverter>{}</Inverter>", SEQ))
+        + "<ForceFailure><Act/></ForceFailure></Sequence>",
+        ["tick"],
+        ["SUCCESS"],
+    ),
+    "decorators-quiet": (
+        _chain("<Wait/>", levels=("<Inverter>{}</Inverter>", "<ForceSuccess>{}</ForceSuccess>")),
+        ["tick", "tick"],
+        [],
+    ),
+    "decorators-conditions": (
+        _chain("<Act/>", depth=40, levels=('<Inverter _post="n := 1">{}</Inverter>', SEQ)),
+        ["tick", "tick"],
+        ["RUNNING", "FAILURE"],
+    ),
+    "inverter-child-returns-idle": (
+        "<Sequence><Inverter><ReturnsIdle/></Inverter></Sequence>",
+        ["tick"],
+        [],
+    ),
+    "force-success-child-returns-idle": (
+        "<Sequence><ForceSuccess><ReturnsIdle/></ForceSuccess></Sequence>",
+        ["tick"],
+        [],
+    ),
+    "inverter-child-gives-idle": (
+        "<Sequence><Inverter><IdleTick/></Inverter></Sequence>",
+        ["tick"],
+        [],
+    ),
+    "force-success-child-gives-idle": (
+        "<Sequence><ForceSuccess><IdleTick/></ForceSuccess></Sequence>",
+        ["tick"],
+        [],
+    ),
+    "sequence-child-gives-idle": (_chain("<IdleTick/>", depth=5), ["tick"], []),
+    "force-failure-child-raises": ("<ForceFailure><Raises/></ForceFailure>", ["tick"], []),
     # The leaf returns IDLE: the error is its parent's, 300 levels down.
     "idle-at-depth": (_chain("<ReturnsIdle/>"), ["tick"], []),
     # The leaf raises: the error is the leaf's.
@@ -378,3 +454,17 @@ async def test_a_tick_callback_set_mid_chain_is_called() -> None:
 async def test_deep_chain_matches_oracle(levels: tuple[str, ...], returns: str) -> None:
     body = _chain('<Act name="a"/>', levels=levels)
     await assert_matches_oracle(body, {"a": returns, "b": "F"}, ["tick"] * 5)
+
+
+async def test_decorator_errors_are_located_at_their_node() -> None:
+    results, _, _ = await _same_walked_and_called(*CASES["inverter-child-gives-idle"])
+    assert results == [
+        "Exception in node 'Inverter::2' [Inverter]: [Inverter]: A children should not "
+        "return IDLE"
+    ]
+    results, _, _ = await _same_walked_and_called(*CASES["force-success-child-gives-idle"])
+    assert results == [
+        "Exception in node 'Sequence::1' [Sequence]: Node [ForceSuccess]: you are not allowed "
+        "to set manually the status to IDLE. If you know what you are doing (?) use "
+        "reset_status() instead."
+    ]
