@@ -219,9 +219,6 @@ class TreeNode:
     #: Nodes for which RUNNING is an error (SyncActionNode): checked here, after the status
     #: is stored, rather than in an override of ``execute_tick`` (one frame less per leaf).
     _refuses_running: ClassVar[bool] = False
-    #: Nodes a parent Sequence/Fallback may enter instead of calling (plain Sequences and
-    #: Fallbacks, see ``SequentialNode.execute_tick``; they copy it to the instance).
-    _walked: bool = False
 
     def __init__(self, name: str, config: NodeConfig) -> None:
         self.name = name

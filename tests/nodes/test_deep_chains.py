@@ -1,29 +1,24 @@
-"""Sequence and Fallback walk down chains of plain Sequences and Fallbacks in one frame
-(``SequentialNode.execute_tick``), and Inverter, ForceSuccess and ForceFailure fuse their
-envelope and tick (``MappingDecorator.execute_tick``): both must do what the nested calls
-of the generic envelope did.
+"""Deep chains of Sequences, Fallbacks and decorators: what observers see, results,
+statuses, quiet flags and errors, 300 levels down.
 
-Each differential test runs a deep tree twice: as built, and with the ``execute_tick`` of
-every Sequence and Fallback set on the instance, which is never walked (every level is
-then a call, the path the tree took before the walk), and that of every Inverter,
+Inverter, ForceSuccess and ForceFailure fuse their envelope and tick into one frame
+(``MappingDecorator.execute_tick``). Each differential test runs a tree twice: as built, and
+with the ``execute_tick`` of every Sequence and Fallback set on the instance (a wrapper, as
+the explorer and the recorder set: it must be called) and that of every Inverter,
 ForceSuccess and ForceFailure set to the generic ``DecoratorNode.execute_tick``. What
 observers saw (every change, SKIPPED included, in order), the results, the statuses after
-each step and the errors must be the same."""
+each step and the errors must be the same. A walk of chains without a frame per level
+(tried, see README) would have to pass these too."""
 
 from __future__ import annotations
 
 import functools
-import sys
-from types import FrameType
-from typing import ClassVar
 
 import pytest
 
 import aiobt
 from aiobt import NodeStatus
-from aiobt.nodes.actions.always_success_node import AlwaysSuccessNode
 from aiobt.nodes.controls._sequential import SequentialNode
-from aiobt.nodes.controls.sequence_node import SequenceNode
 from aiobt.nodes.decorator_node import DecoratorNode
 from aiobt.nodes.decorators._mapping import MappingDecorator
 from aiobt.testing import (
@@ -34,7 +29,7 @@ from aiobt.testing import (
     wrap_main,
 )
 
-from ._helpers import assert_matches_oracle
+from .controls._helpers import assert_matches_oracle
 
 pytestmark = pytest.mark.anyio
 
@@ -55,21 +50,6 @@ def _chain(
     for level in reversed(range(depth)):
         body = levels[level % len(levels)].format(body)
     return body
-
-
-class Depth(aiobt.SyncActionNode):
-    """Succeeds, keeping the number of Python frames below its tick."""
-
-    frames: ClassVar[list[int]] = []
-
-    def tick(self) -> NodeStatus:
-        frame: FrameType | None = sys._getframe()
-        count = 0
-        while frame is not None:
-            count += 1
-            frame = frame.f_back
-        Depth.frames.append(count)
-        return SUCCESS
 
 
 class Raises(aiobt.SyncActionNode):
@@ -93,14 +73,15 @@ def _factory(act: list[str]) -> aiobt.BehaviorTreeFactory:
     factory = aiobt.BehaviorTreeFactory()
     register_scripted(factory, "Act", ScriptedAction, returns=act or ["SUCCESS"])
     register_scripted(factory, "Wait", ScriptedCoroAction, steps=[(100.0, SUCCESS)])
-    for node_type in (Depth, Raises, ReturnsIdle, IdleTick):
+    for node_type in (Raises, ReturnsIdle, IdleTick):
         factory.register_node_type(node_type.__name__, node_type)
     return factory
 
 
 def _call_every_level(tree: aiobt.Tree) -> None:
-    """Set each Sequence's and Fallback's execute_tick on the instance: none is walked;
-    each Inverter, ForceSuccess and ForceFailure takes the generic envelope."""
+    """Set each Sequence's and Fallback's execute_tick on the instance (a call per level
+    whatever the tick does), and give each Inverter, ForceSuccess and ForceFailure the
+    generic envelope."""
     for node in tree.iter_nodes():
         if isinstance(node, SequentialNode):
             node.execute_tick = functools.partial(type(node).execute_tick, node)  # type: ignore[method-assign]
@@ -111,12 +92,12 @@ def _call_every_level(tree: aiobt.Tree) -> None:
 Outcome = tuple[list[str], list[list[str]], list[str]]
 
 
-async def _run(body: str, steps: list[str], act: list[str], walked: bool) -> Outcome:
+async def _run(body: str, steps: list[str], act: list[str], as_built: bool) -> Outcome:
     """``(results, changes per step, statuses after each step)`` of ``steps`` (``tick`` or
     ``halt``); an error ends the run, its message as the last result. A status is its
     initial, in lower case when the node is quiet."""
     tree = _factory(act).create_tree_from_text(wrap_main(body))
-    if not walked:
+    if not as_built:
         _call_every_level(tree)
     recorder = TransitionRecorder(tree, use_path=True, skipped=True)
     results: list[str] = []
@@ -142,10 +123,10 @@ def _letter(node: aiobt.TreeNode) -> str:
     return letter.lower() if node._quiet else letter
 
 
-async def _same_walked_and_called(body: str, steps: list[str], act: list[str]) -> Outcome:
-    walked = await _run(body, steps, act, walked=True)
-    assert walked == await _run(body, steps, act, walked=False)
-    return walked
+async def _same_as_generic(body: str, steps: list[str], act: list[str]) -> Outcome:
+    as_built = await _run(body, steps, act, as_built=True)
+    assert as_built == await _run(body, steps, act, as_built=False)
+    return as_built
 
 
 SEQ = "<Sequence>{}</Sequence>"
@@ -179,8 +160,7 @@ CASES = {
         ["tick", "tick"],
         ["SUCCESS"],
     ),
-    # The nested level is each one's second child: called on the first tick, walked when
-    # the run goes on with it, RUNNING.
+    # The nested level is each one's second child, resumed RUNNING.
     "running-second-child": (
         _chain("<Act/>", levels=("<Sequence><AlwaysSuccess/>{}</Sequence>",)),
         ["tick", "tick", "tick"],
@@ -192,7 +172,7 @@ CASES = {
         ["tick", "halt", "tick", "tick"],
         ["RUNNING"],
     ),
-    # A level with conditions takes the generic envelope, whose tick() walks on below it.
+    # A level with conditions takes the generic envelope, whose tick() runs the loop.
     "conditions-mid-chain": (
         _chain("<Act/>", depth=150)
         .replace("<Sequence>", '<Sequence _post="n := 1">', 75)
@@ -201,7 +181,7 @@ CASES = {
         ["RUNNING", "SUCCESS"],
     ),
     # A leaf waiting on its task is quiet, and so is every level above it; with the root's
-    # conditions, the generic envelope sets the root's flag, the walk the others'.
+    # conditions, the generic envelope sets the root's flag.
     "quiet": (_chain("<Wait/>"), ["tick", "tick"], []),
     "quiet-below-conditions": (
         _chain("<Wait/>").replace("<Sequence>", '<Sequence _post="n := 1">', 1),
@@ -288,14 +268,14 @@ CASES = {
 @pytest.mark.parametrize(
     ("body", "steps", "act"), [pytest.param(*case, id=name) for name, case in CASES.items()]
 )
-async def test_walked_chain_does_what_nested_calls_did(
+async def test_deep_chain_does_what_the_generic_envelope_does(
     body: str, steps: list[str], act: list[str]
 ) -> None:
-    await _same_walked_and_called(body, steps, act)
+    await _same_as_generic(body, steps, act)
 
 
 async def test_running_chain_records_every_level_in_order() -> None:
-    results, changes, statuses = await _same_walked_and_called(
+    results, changes, statuses = await _same_as_generic(
         _chain("<Act/>", depth=3), ["tick", "tick"], ["RUNNING", "SUCCESS"]
     )
     assert results == ["RUNNING", "SUCCESS"]
@@ -321,9 +301,7 @@ async def test_running_chain_records_every_level_in_order() -> None:
 
 
 async def test_failure_at_depth_resets_every_level() -> None:
-    results, changes, statuses = await _same_walked_and_called(
-        _chain("<Act/>"), ["tick"], ["FAILURE"]
-    )
+    results, changes, statuses = await _same_as_generic(_chain("<Act/>"), ["tick"], ["FAILURE"])
     assert results == ["FAILURE"]
     assert statuses == ["I" * (DEPTH + 1)]
     # Each level: RUNNING on the way down; on the way up its child reset, then its FAILURE.
@@ -337,7 +315,7 @@ async def test_failure_at_depth_resets_every_level() -> None:
 
 
 async def test_halted_chain_halts_every_level() -> None:
-    results, changes, statuses = await _same_walked_and_called(
+    results, changes, statuses = await _same_as_generic(
         _chain("<Act/>"), ["tick", "halt"], ["RUNNING"]
     )
     assert results == ["RUNNING", ""]
@@ -349,7 +327,7 @@ async def test_halted_chain_halts_every_level() -> None:
 
 
 async def test_a_skipped_chain_is_skipped_at_every_level() -> None:
-    results, changes, _ = await _same_walked_and_called(*CASES["skipped"])
+    results, changes, _ = await _same_as_generic(*CASES["skipped"])
     assert results == ["SUCCESS", "SUCCESS"]
     skipped = [line for line in changes[0] if "SKIPPED" in line]
     assert skipped[:4] == [
@@ -362,49 +340,24 @@ async def test_a_skipped_chain_is_skipped_at_every_level() -> None:
 
 
 async def test_a_chain_waiting_on_a_task_is_quiet() -> None:
-    _, _, statuses = await _same_walked_and_called(CASES["quiet"][0], ["tick"], [])
+    _, _, statuses = await _same_as_generic(CASES["quiet"][0], ["tick"], [])
     assert statuses == ["r" * (DEPTH + 1)]
 
 
-async def test_a_child_added_by_hand_without_its_parent_is_called() -> None:
-    """The walk goes back up by ``_parent``: a child appended to ``children`` by hand (no
-    ``add_child``) has none, and is called."""
-    config = aiobt.NodeConfig(aiobt.Blackboard.create())
-    outer, inner = SequenceNode("outer", config), SequenceNode("inner", config)
-    inner.add_child(AlwaysSuccessNode("leaf", config))
-    outer.children.append(inner)
-    assert outer.execute_tick() is SUCCESS
-    assert inner.status is IDLE
-
-
 async def test_errors_at_depth_are_located_at_their_node() -> None:
-    results, _, _ = await _same_walked_and_called(CASES["idle-at-depth"][0], ["tick"], [])
+    results, _, _ = await _same_as_generic(CASES["idle-at-depth"][0], ["tick"], [])
     assert results == [
         f"Exception in node 'Sequence::{DEPTH}' [Sequence]: Node [ReturnsIdle]: you are not "
         "allowed to set manually the status to IDLE. If you know what you are doing (?) use "
         "reset_status() instead."
     ]
-    results, _, _ = await _same_walked_and_called(CASES["raises-at-depth"][0], ["tick"], [])
+    results, _, _ = await _same_as_generic(CASES["raises-at-depth"][0], ["tick"], [])
     assert results == [f"Exception in node 'Raises::{DEPTH + 1}' [Raises]: the arm is stuck"]
 
 
-async def test_a_walked_chain_takes_no_frame_per_level() -> None:
-    """Also: no RecursionError, whatever the recursion limit the builder set."""
-    Depth.frames = []
-    for walked in (True, False):
-        tree = _factory([]).create_tree_from_text(wrap_main(_chain("<Depth/>")))
-        if not walked:
-            _call_every_level(tree)
-        async with tree:
-            assert await tree.tick_once() is SUCCESS
-    walked_frames, called_frames = Depth.frames
-    # The root is called in both; each level below it is a frame less when walked.
-    assert called_frames - walked_frames >= DEPTH - 1
-
-
 async def test_a_level_with_execute_tick_set_on_the_instance_is_called() -> None:
-    """The explorer and the recorder wrap a node's execute_tick on the instance: a walk
-    must not pass that wrapper by."""
+    """The explorer and the recorder wrap a node's execute_tick on the instance: nothing
+    (a fused parent, a walk) may pass that wrapper by."""
     tree = _factory(["RUNNING", "SUCCESS"]).create_tree_from_text(wrap_main(_chain("<Act/>")))
     middle = next(node for node in tree.iter_nodes() if node.full_path == "Sequence::150")
     original = middle.execute_tick
@@ -457,12 +410,11 @@ async def test_deep_chain_matches_oracle(levels: tuple[str, ...], returns: str) 
 
 
 async def test_decorator_errors_are_located_at_their_node() -> None:
-    results, _, _ = await _same_walked_and_called(*CASES["inverter-child-gives-idle"])
+    results, _, _ = await _same_as_generic(*CASES["inverter-child-gives-idle"])
     assert results == [
-        "Exception in node 'Inverter::2' [Inverter]: [Inverter]: A children should not "
-        "return IDLE"
+        "Exception in node 'Inverter::2' [Inverter]: [Inverter]: A children should not return IDLE"
     ]
-    results, _, _ = await _same_walked_and_called(*CASES["force-success-child-gives-idle"])
+    results, _, _ = await _same_as_generic(*CASES["force-success-child-gives-idle"])
     assert results == [
         "Exception in node 'Sequence::1' [Sequence]: Node [ForceSuccess]: you are not allowed "
         "to set manually the status to IDLE. If you know what you are doing (?) use "
