@@ -39,12 +39,21 @@ class NodeManifest:
 
 @dataclass(frozen=True)
 class NodeRegistration:
-    """A registered ID: its manifest and how to build an instance."""
+    """A registered ID: its manifest and how to build an instance.
+
+    Attributes:
+        plain: ``builder(name, config)`` does nothing but call ``node_class``'s constructor
+            (with arguments fixed at registration): the factory made it, the user did not
+            (``register_builder``). A tree plan may then replay what that constructor does
+            instead of calling it, when the constructor is aiobt's own (see
+            :func:`aiobt.xml.plan.node_template`).
+    """
 
     manifest: NodeManifest
     builder: NodeBuilder
     node_class: type[TreeNode]
     builtin: bool = False
+    plain: bool = False
 
 
 class Registry(Protocol):

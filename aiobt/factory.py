@@ -135,7 +135,12 @@ class BehaviorTreeFactory:
         self._plan_nodes = 0
         for registration_id, node_class in BUILTIN_NODES.items():
             self._register(
-                registration_id, node_class, node_class, node_class.provided_ports(), builtin=True
+                registration_id,
+                node_class,
+                node_class,
+                node_class.provided_ports(),
+                builtin=True,
+                plain=True,
             )
 
     # -- node registration --------------------------------------------------------------------
@@ -149,6 +154,7 @@ class BehaviorTreeFactory:
         node_type: NodeType | None = None,
         builtin: bool = False,
         description: str = "",
+        plain: bool = False,
     ) -> None:
         if not registration_id:
             raise RegistrationError(f"invalid registration ID {registration_id!r}")
@@ -165,7 +171,7 @@ class BehaviorTreeFactory:
             description,
         )
         self._registrations[registration_id] = NodeRegistration(
-            manifest, builder, node_class, builtin
+            manifest, builder, node_class, builtin, plain
         )
         self._changed()
 
@@ -197,7 +203,7 @@ class BehaviorTreeFactory:
                 "decorator base class"
             )
         declared = node_class.provided_ports() if ports is None else ports
-        self._register(registration_id, node_class, node_class, declared)
+        self._register(registration_id, node_class, node_class, declared, plain=True)
 
     def register_builder(
         self,
@@ -228,13 +234,13 @@ class BehaviorTreeFactory:
             def build_coroutine(name: str, config: NodeConfig) -> TreeNode:
                 return CoroActionNode(name, config, function)
 
-            self._register(registration_id, CoroActionNode, build_coroutine, ports)
+            self._register(registration_id, CoroActionNode, build_coroutine, ports, plain=True)
         else:
 
             def build_simple(name: str, config: NodeConfig) -> TreeNode:
                 return SimpleActionNode(name, config, function)
 
-            self._register(registration_id, SimpleActionNode, build_simple, ports)
+            self._register(registration_id, SimpleActionNode, build_simple, ports, plain=True)
 
     def register_simple_condition(
         self,
@@ -254,13 +260,14 @@ class BehaviorTreeFactory:
                 build_coroutine,
                 ports,
                 node_type=NodeType.CONDITION,
+                plain=True,
             )
         else:
 
             def build_simple(name: str, config: NodeConfig) -> TreeNode:
                 return SimpleConditionNode(name, config, function)
 
-            self._register(registration_id, SimpleConditionNode, build_simple, ports)
+            self._register(registration_id, SimpleConditionNode, build_simple, ports, plain=True)
 
     def action(self, registration_id: str, ports: Iterable[PortInfo] = ()) -> Callable[[F], F]:
         """Decorator form of ``register_simple_action``."""

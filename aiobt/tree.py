@@ -99,7 +99,16 @@ class Tree:
     ``tick_while_running()`` and ``run()`` open that scope themselves when needed.
     """
 
-    def __init__(self, root: TreeNode, context: TreeContext, subtrees: list[SubtreeInfo]) -> None:
+    def __init__(
+        self,
+        root: TreeNode,
+        context: TreeContext,
+        subtrees: list[SubtreeInfo],
+        *,
+        uses_runner: bool | None = None,
+    ) -> None:
+        """A tree of ``root``; ``uses_runner``: whether a node needs the runner, when known
+        (a tree plan knows it), else found from the nodes' classes."""
         self.root_node = root
         self.subtrees = subtrees
         self._context = context
@@ -112,9 +121,13 @@ class Tree:
         self._halt_requests: list[_HaltRequest] = []
         self._status = IDLE
         self._last_result: NodeStatus | None = None
-        context.uses_runner = any(
-            getattr(type(node), "_needs_runner", False) for info in subtrees for node in info.nodes
-        ) or getattr(type(root), "_needs_runner", False)
+        if uses_runner is None:
+            uses_runner = any(
+                getattr(type(node), "_needs_runner", False)
+                for info in subtrees
+                for node in info.nodes
+            ) or getattr(type(root), "_needs_runner", False)
+        context.uses_runner = uses_runner
 
     # -- scope --------------------------------------------------------------------------------
     async def __aenter__(self) -> Tree:

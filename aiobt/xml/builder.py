@@ -49,11 +49,13 @@ from .plan import (
     ROOT,
     SET_CHILD,
     NodeStep,
+    NodeTemplate,
     ScopeStep,
     TreePlan,
     construct,
     declare_entry,
     ensure_recursion_limit,
+    node_template,
     type_name,
     watch_blackboards,
 )
@@ -201,6 +203,7 @@ class _Made:
     registration_id: str
     entries: list[tuple[str, Any, Callable[[str], object] | None]]
     conditions: list[tuple[str, Any]]
+    template: NodeTemplate | None
     opens: ScopeStep | None = None
 
 
@@ -269,6 +272,7 @@ class _Builder:
             deepest,
             registrations,
             tuple((key, d, ports) for key, (d, ports) in self.definitions.items()),
+            self.context.uses_runner,
         )
         return tree, plan
 
@@ -355,16 +359,17 @@ class _Builder:
             build = registration.builder
             node = construct(element, build, name, config)
             registration_id = manifest.registration_id
+            plain = registration.plain
             if registration.builtin:
                 _check_required_ports(element, manifest.registration_id, inputs)
         else:
-            node, registration_id, build = self._construct_substitute(
+            node, registration_id, build, plain = self._construct_substitute(
                 element, substitute, name, config
             )
         for port, literal in literals.items():
             node.set_literal(port, literal)
-        self._install(node, element, registration_id, conditions)
-        return node, _Made(build, name, config, registration_id, entries, conditions)
+        template = self._install(node, element, registration_id, conditions, build, plain)
+        return node, _Made(build, name, config, registration_id, entries, conditions, template)
 
     # -- substitution rules -------------------------------------------------------------------
     def _substitute(
@@ -380,8 +385,9 @@ class _Builder:
         substitute: tuple[str, SubstitutionRule],
         name: str,
         config: NodeConfig,
-    ) -> tuple[TreeNode, str, NodeBuilder]:
-        """The node a substitution rule builds instead, its registration ID and builder."""
+    ) -> tuple[TreeNode, str, NodeBuilder, bool]:
+        """The node a substitution rule builds instead, its registration ID, builder, and
+        whether the builder is plain (see ``NodeRegistration.plain``)."""
         filter_, rule = substitute
         if isinstance(rule, TestNodeConfig):
 
@@ -389,7 +395,7 @@ class _Builder:
                 return TestNode(name, config, rule)
 
             try:
-                return build_test_node(name, config), "TestNode", build_test_node
+                return build_test_node(name, config), "TestNode", build_test_node, True
             except ScriptSyntaxError as exc:
                 raise exc.located(f"{_where(element)}, substitution rule [{filter_}]") from None
             except LogicError as exc:
@@ -416,7 +422,7 @@ class _Builder:
                 line=element.line,
             )
         build = registration.builder
-        return construct(element, build, name, config), rule, build
+        return construct(element, build, name, config), rule, build, registration.plain
 
     def _install(
         self,
@@ -424,7 +430,15 @@ class _Builder:
         element: NodeElement,
         registration_id: str,
         scripts: list[tuple[str, Any]],
-    ) -> None:
+        build: NodeBuilder,
+        plain: bool,
+    ) -> NodeTemplate | None:
+        """Give the node just built its registration ID, element, context and conditions;
+        its template (taken before, from what its constructor alone did)."""
+        template = node_template(node, node.config, build, plain)
+        if template is not None:
+            template.state["registration_id"] = registration_id
+            template.state["_element"] = element
         node.registration_id = registration_id
         node._element = element
         node._context = self.context
@@ -433,6 +447,7 @@ class _Builder:
             for slot, script in scripts:
                 setattr(conditions, slot, script)
             node._conditions = conditions
+        return template
 
     def _script(self, element: NodeElement, attribute: str, code: str) -> Any:
         try:
@@ -563,7 +578,7 @@ class _Builder:
             return SubTreeNode(name, config, subtree_id)
 
         node = build(name, config)
-        self._install(node, element, "SubTree", conditions)
+        template = self._install(node, element, "SubTree", conditions, build, True)
         info = SubtreeInfo(subtree_id, path, child_bb)
         self.subtrees.append(info)
         child = _Frame(
@@ -577,7 +592,8 @@ class _Builder:
             len(self.subtrees) - 1,
         )
         opens = ScopeStep(subtree_id, path, tuple(operations), autoremap)
-        return node, _Made(build, name, config, "SubTree", [], conditions, opens), [child]
+        made = _Made(build, name, config, "SubTree", [], conditions, template, opens)
+        return node, made, [child]
 
     def _substituted_subtree(
         self, frame: _Frame, name: str, node_path: str, uid: int
@@ -606,9 +622,11 @@ class _Builder:
             uid=uid,
             conditions=scripts,
         )
-        node, registration_id, build = self._construct_substitute(element, substitute, name, config)
-        self._install(node, element, registration_id, conditions)
-        return node, _Made(build, name, config, registration_id, [], conditions)
+        node, registration_id, build, plain = self._construct_substitute(
+            element, substitute, name, config
+        )
+        template = self._install(node, element, registration_id, conditions, build, plain)
+        return node, _Made(build, name, config, registration_id, [], conditions, template)
 
     @staticmethod
     def _remap(
@@ -676,6 +694,7 @@ def _step(frame: _Frame, node: TreeNode, made: _Made, attach: int) -> NodeStep:
         tuple(made.entries),
         tuple(made.conditions),
         made.opens,
+        made.template,
     )
 
 

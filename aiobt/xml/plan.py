@@ -17,9 +17,20 @@ invalidates them, see ``BehaviorTreeFactory.create_tree``).
 
 from __future__ import annotations
 
-__all__ = ("NodeStep", "ScopeStep", "TreePlan", "construct", "declare_entry", "instantiate")
+__all__ = (
+    "NodeStep",
+    "NodeTemplate",
+    "ScopeStep",
+    "TreePlan",
+    "construct",
+    "declare_entry",
+    "instantiate",
+    "node_template",
+)
 
+import enum
 import sys
+import types
 import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -30,6 +41,7 @@ from ..blackboard import Blackboard
 from ..errors import LogicError, PortError, ScriptSyntaxError, XMLError
 from ..nodes.tree_node import Conditions, NodeConfig, ResolvedPorts, TreeNode
 from ..ports import PortsList
+from ..script.nodes import Program
 from ..tree import SubtreeInfo, Tree
 from .model import NodeElement, TreeDefinition
 
@@ -76,6 +88,24 @@ class ScopeStep:
     autoremap: bool
 
 
+class NodeTemplate(NamedTuple):
+    """A node's state right after its constructor ran, for a class whose constructors are
+    all aiobt's (see :func:`node_template`): :func:`instantiate` gives a new instance a
+    copy of it instead of running the constructors again.
+
+    Attributes:
+        cls: the node's class.
+        state: its ``__dict__``, with its registration ID and element; ``config`` and
+            ``_context`` are replaced per tree.
+        fresh: ``(attribute, type)`` of the attributes that start as an empty container of
+            their own (``children``, a Parallel's sets...): a new one per node.
+    """
+
+    cls: type[TreeNode]
+    state: dict[str, object]
+    fresh: tuple[tuple[str, type], ...]
+
+
 class NodeStep(NamedTuple):
     """One node of a plan, in creation order (depth-first, children in document order).
 
@@ -89,6 +119,8 @@ class NodeStep(NamedTuple):
         entries: ``(key, type, converter)`` of the entries its ports declare, in order.
         conditions: ``(Conditions slot, compiled script)`` of its pre/post conditions.
         opens: for an expanded SubTree, the scope its tree lives in (the next scope).
+        template: what the node's constructor makes, when it can be replayed (else None:
+            ``build`` is called).
     """
 
     parent: int
@@ -109,6 +141,7 @@ class NodeStep(NamedTuple):
     entries: tuple[tuple[str, Any, Callable[[str], object] | None], ...]
     conditions: tuple[tuple[str, Any], ...]
     opens: ScopeStep | None
+    template: NodeTemplate | None
 
 
 @dataclass(frozen=True, slots=True)
@@ -122,6 +155,8 @@ class TreePlan:
         registrations: the registrations the tree was made with (``registrations_of``).
         definitions: ``(tree_id, definition, SubTree ports)`` of every tree it expanded, as
             the registry returned them: the plan holds while the registry returns the same.
+        uses_runner: whether a node of the tree needs the tree's runner
+            (``TreeContext.uses_runner``; the node classes decide, and they are the plan's).
     """
 
     tree_id: str
@@ -129,6 +164,7 @@ class TreePlan:
     depth: int
     registrations: Mapping[str, NodeRegistration]
     definitions: tuple[tuple[str, TreeDefinition, object], ...]
+    uses_runner: bool
 
     @property
     def size(self) -> int:
@@ -141,7 +177,8 @@ def instantiate(
 ) -> Tree:
     """A new tree from ``plan``, with ``blackboard`` as its root scope.
 
-    The hottest loop of tree creation: ``NodeConfig.shared`` and ``construct`` are inlined.
+    The hottest loop of tree creation: ``NodeConfig.shared`` is inlined, and a node with a
+    template is a copy of it (no constructor runs).
     """
     context = TreeContext(enums, halt_timeout)
     infos = [SubtreeInfo(plan.tree_id, "", blackboard)]
@@ -150,6 +187,7 @@ def instantiate(
     nodes: list[Any] = []
     append = nodes.append
     new_config = NodeConfig.__new__
+    new_object = object.__new__
     for (
         parent,
         attach,
@@ -169,6 +207,7 @@ def instantiate(
         entries,
         conditions,
         opens,
+        template,
     ) in plan.steps:
         scope = scopes[scope_index]
         for key, target, converter in entries:
@@ -184,17 +223,24 @@ def instantiate(
         config.manifest_ports = manifest_ports
         config.conditions = scripts
         config.resolved_ports = resolved_ports
-        try:
-            node = build(name, config)
-        except _BUILD_ERRORS as exc:
-            raise _located(element, exc) from _cause(exc)
-        if not isinstance(node, TreeNode):
-            raise _not_a_node(element, node)
-        node.registration_id = registration_id
-        node._element = element
-        node._context = context
-        if conditions:
-            node._conditions = _conditions(conditions)
+        if template is not None:
+            cls, state, fresh = template
+            node = new_object(cls)
+            values = state.copy()  # shares the class's keys, as the constructor's would
+            values["config"] = config
+            values["_context"] = context
+            for attribute, kind in fresh:
+                values[attribute] = kind()
+            if conditions:
+                values["_conditions"] = _conditions(conditions)
+            node.__dict__ = values
+        else:
+            node = construct(element, build, name, config)
+            node.registration_id = registration_id
+            node._element = element
+            node._context = context
+            if conditions:
+                node._conditions = _conditions(conditions)
         scope_nodes[scope_index].append(node)
         if attach == APPEND:
             owner = nodes[parent]
@@ -221,7 +267,7 @@ def instantiate(
             scope_nodes.append(info.nodes)
     ensure_recursion_limit(plan.depth)
     watch_blackboards(context, blackboard, infos)
-    tree = Tree(nodes[0], context, infos)
+    tree = Tree(nodes[0], context, infos, uses_runner=plan.uses_runner)
     REGISTRATIONS[tree] = plan.registrations
     return tree
 
@@ -231,6 +277,85 @@ def _conditions(scripts: tuple[tuple[str, Any], ...]) -> Conditions:
     for slot, script in scripts:
         setattr(conditions, slot, script)
     return conditions
+
+
+def node_template(
+    node: TreeNode, config: NodeConfig, build: NodeBuilder, plain: bool
+) -> NodeTemplate | None:
+    """What :func:`instantiate` may copy instead of calling ``build(name, config)`` again, for
+    ``node`` just built by it (before the builder installs it in its tree); None when the
+    constructor must run again (as BT.CPP calls it for every tree).
+
+    Only for a ``plain`` builder (it only calls the class's constructor, see
+    ``NodeRegistration.plain``) of a class whose ``__init__``, ``__new__`` and
+    ``__setattr__`` are aiobt's own (a user's subclass that overrides ``__init__`` gets it
+    called), and only when every attribute the constructor set is one every tree may share:
+    an immutable value (a string, number, enum, compiled script: what the same constructor
+    returns for every tree), the node's resolved ports (shared by the plan anyway), a value
+    the builder passes to every node it builds (a registered function), or an empty
+    container (a new one per node). Any other object (a helper holding the node, a queue of
+    literals) makes the step call the constructor.
+    """
+    cls = type(node)
+    if not plain or not _constructors_known(cls):
+        return None
+    state = getattr(node, "__dict__", None)
+    if type(state) is not dict:
+        return None
+    shared_ids = {id(part) for part in node._resolved_ports()[1:]}
+    shared_ids.update(id(value) for value in _fixed_arguments(build))
+    fresh: list[tuple[str, type]] = []
+    for attribute, value in state.items():
+        if value is config or id(value) in shared_ids or _immutable(value):
+            continue
+        if type(value) in _CONTAINERS and not value:
+            fresh.append((attribute, type(value)))
+            continue
+        return None
+    template = dict(state)  # a copy of an instance's dict keeps its shared keys
+    template["config"] = None
+    return NodeTemplate(cls, template, tuple(fresh))
+
+
+#: Containers a constructor may start empty (a new one per node).
+_CONTAINERS: Final = (list, dict, set)
+
+
+def _constructors_known(cls: type) -> bool:
+    """Whether making an instance of ``cls`` runs only aiobt's code."""
+    new: object = cls.__new__
+    setattr_: object = cls.__setattr__
+    if new is not object.__new__ or setattr_ is not object.__setattr__:
+        return False
+    return all(
+        klass.__module__.startswith("aiobt.")
+        for klass in cls.__mro__
+        if klass is not object and "__init__" in vars(klass)
+    )
+
+
+def _fixed_arguments(build: NodeBuilder) -> list[object]:
+    """The values a builder function passes to every node (its closure and defaults)."""
+    values: list[object] = []
+    if isinstance(build, types.FunctionType):
+        values.extend(cell.cell_contents for cell in build.__closure__ or ())
+        values.extend(build.__defaults__ or ())
+    return values
+
+
+def _immutable(value: object) -> bool:
+    """A value no node changes in place, which trees may therefore share."""
+    if value is None or type(value) in _ATOMS or isinstance(value, enum.Enum):
+        return True
+    if type(value) in (tuple, frozenset):
+        return all(_immutable(item) for item in value)  # type: ignore[attr-defined]
+    # A compiled script (``parse_script``): a pure function of its source, cached there.
+    return isinstance(value, types.FunctionType) and isinstance(
+        getattr(value, "program", None), Program
+    )
+
+
+_ATOMS: Final = (str, int, float, bool, bytes, complex)
 
 
 def construct(element: NodeElement, build: NodeBuilder, name: str, config: NodeConfig) -> TreeNode:
