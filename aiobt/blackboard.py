@@ -19,7 +19,7 @@ import asyncio
 import sys
 import threading
 import weakref
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Final
 
 from aiobt._empty import EMPTY
@@ -309,11 +309,26 @@ class Blackboard:
             running: ``running(obj)`` says whether ``obj`` (a tree's state) is running now;
                 while one is, writes from a thread without an event loop are refused.
         """
+        self._add(_Watcher(weakref.WeakMethod(callback), running))
+
+    @staticmethod
+    def watch_all(
+        blackboards: Iterable[Blackboard],
+        callback: Callable[[], None],
+        running: Callable[[Any], bool] | None = None,
+    ) -> None:
+        """``add_watcher(callback, running)`` on each of ``blackboards`` (the scopes of one
+        tree), with one weak reference for all of them."""
+        watcher = _Watcher(weakref.WeakMethod(callback), running)
+        for blackboard in blackboards:
+            blackboard._add(watcher)
+
+    def _add(self, watcher: _Watcher) -> None:
         watchers = self._watchers
         if len(watchers) >= self._prune_at:
             watchers[:] = [w for w in watchers if w.ref() is not None]
             self._prune_at = max(_PRUNE_AT, 2 * len(watchers))
-        watchers.append(_Watcher(weakref.WeakMethod(callback), running))
+        watchers.append(watcher)
 
     @property
     def watcher_count(self) -> int:

@@ -6,6 +6,7 @@ built-in; a constructor of the user's runs again for every tree, as in BT.CPP.""
 from __future__ import annotations
 
 import enum
+import types
 from typing import Any, ClassVar
 
 import pytest
@@ -15,6 +16,7 @@ from aiobt._context import TreeContext
 from aiobt.blackboard import Blackboard
 from aiobt.nodes.builtins import BUILTIN_NODES, REQUIRED_PORTS
 from aiobt.status import NodeType
+from aiobt.xml.model import NodeElement
 
 #: Port values: blackboard pointers, and literals (constructors cache some of them).
 POINTERS: dict[str, str] = {"if": "true", "code": "x == 1"}
@@ -102,6 +104,8 @@ def nodes(tree: aiobt.Tree) -> list[tuple[type, list[tuple[str, Any]]]]:
 
 #: The resolved ports: a plan's trees share them (read only).
 SHARED = ("_port_info", "_inputs", "_outputs")
+#: Values nodes never change (a compiled script or registered function, the XML element).
+SHAREABLE = (str, int, float, enum.Enum, type(None), tuple, types.FunctionType, NodeElement)
 
 
 @pytest.mark.parametrize("values", [POINTERS, LITERALS], ids=["pointers", "literals"])
@@ -118,8 +122,8 @@ def test_every_builtin_from_a_plan_is_what_its_constructor_makes(values: dict[st
     for node, twin in zip(planned.iter_nodes(), again.iter_nodes(), strict=True):
         assert node is not twin and node.config is not twin.config
         for (name, value), (_, other) in zip(vars(node).items(), vars(twin).items(), strict=True):
-            if isinstance(value, list | set | dict) and name not in SHARED:
-                assert value is not other, (node.full_path, name)  # a container of its own
+            if name not in SHARED and not isinstance(value, SHAREABLE):
+                assert value is not other, (node.full_path, name)  # an object of its own
     assert first[0].config.blackboard is built.root_blackboard()
 
 

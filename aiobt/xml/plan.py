@@ -29,6 +29,7 @@ __all__ = (
 )
 
 import enum
+import functools
 import sys
 import types
 import weakref
@@ -42,6 +43,7 @@ from ..errors import LogicError, PortError, ScriptSyntaxError, XMLError
 from ..nodes.tree_node import Conditions, NodeConfig, ResolvedPorts, TreeNode
 from ..ports import PortsList
 from ..script.nodes import Program
+from ..status import NodeStatus
 from ..tree import SubtreeInfo, Tree
 from .model import NodeElement, TreeDefinition
 
@@ -97,13 +99,20 @@ class NodeTemplate(NamedTuple):
         cls: the node's class.
         state: its ``__dict__``, with its registration ID and element; ``config`` and
             ``_context`` are replaced per tree.
-        fresh: ``(attribute, type)`` of the attributes that start as an empty container of
-            their own (``children``, a Parallel's sets...): a new one per node.
+        fresh: ``(attribute, type, state)`` of the attributes that hold an object of the
+            node's own, made anew for each node: an empty container (``children``, a
+            Parallel's sets...) when ``state`` is None, else a helper of aiobt's (a Script's
+            code, a Timeout's ``msec``) given ``state``: ``(slot, value)``, the value
+            ``OWNER`` standing for the node.
     """
 
     cls: type[TreeNode]
     state: dict[str, object]
-    fresh: tuple[tuple[str, type], ...]
+    fresh: tuple[tuple[str, type, tuple[tuple[str, object], ...] | None], ...]
+
+
+#: In a helper's state (``NodeTemplate.fresh``): the node that owns it.
+OWNER: Final = object()
 
 
 class NodeStep(NamedTuple):
@@ -229,8 +238,8 @@ def instantiate(
             values = state.copy()  # shares the class's keys, as the constructor's would
             values["config"] = config
             values["_context"] = context
-            for attribute, kind in fresh:
-                values[attribute] = kind()
+            for attribute, kind, owned in fresh:
+                values[attribute] = kind() if owned is None else _owned(kind, owned, node)
             if conditions:
                 values["_conditions"] = _conditions(conditions)
             node.__dict__ = values
@@ -302,17 +311,30 @@ def node_template(
     state = getattr(node, "__dict__", None)
     if type(state) is not dict:
         return None
-    shared_ids = {id(part) for part in node._resolved_ports()[1:]}
-    shared_ids.update(id(value) for value in _fixed_arguments(build))
-    fresh: list[tuple[str, type]] = []
+    _, port_info, inputs, outputs = node._resolved_ports()
+    fixed: list[object] | None = None
+    fresh: list[tuple[str, type, tuple[tuple[str, object], ...] | None]] = []
     for attribute, value in state.items():
-        if value is config or id(value) in shared_ids or _immutable(value):
+        if (
+            type(value) in _PLAIN
+            or value is config
+            or value is port_info
+            or value is inputs
+            or value is outputs
+        ):
+            continue
+        if fixed is None:
+            fixed = _fixed_arguments(build)
+        if any(value is argument for argument in fixed) or _immutable(value):
             continue
         if type(value) in _CONTAINERS and not value:
-            fresh.append((attribute, type(value)))
+            fresh.append((attribute, type(value), None))
             continue
-        return None
-    template = dict(state)  # a copy of an instance's dict keeps its shared keys
+        owned = _helper_state(value, node)
+        if owned is None:
+            return None
+        fresh.append((attribute, type(value), owned))
+    template = state.copy()  # dict.copy() keeps the shared keys of an instance's dict
     template["config"] = None
     return NodeTemplate(cls, template, tuple(fresh))
 
@@ -321,6 +343,41 @@ def node_template(
 _CONTAINERS: Final = (list, dict, set)
 
 
+def _helper_state(helper: object, node: TreeNode) -> tuple[tuple[str, object], ...] | None:
+    """The state of ``helper``, an object the node's constructor made (a Script's code),
+    when a copy of it may stand for it: an instance with ``__slots__`` of a class of aiobt's
+    (made without its constructor), whose slots hold the node or immutable values."""
+    cls = type(helper)
+    slots = vars(cls).get("__slots__")
+    if (
+        isinstance(helper, TreeNode)
+        or not isinstance(slots, tuple)
+        or not _constructors_known(cls)
+        or cls.__mro__[1:] != (object,)
+    ):
+        return None
+    items: list[tuple[str, object]] = []
+    for slot in slots:
+        value = getattr(helper, slot, OWNER)
+        if value is OWNER:
+            continue  # not set: left unset
+        if value is node:
+            value = OWNER
+        elif not _immutable(value):
+            return None
+        items.append((slot, value))
+    return tuple(items)
+
+
+def _owned(cls: type, state: tuple[tuple[str, object], ...], node: TreeNode) -> object:
+    """A new helper of ``node`` from its state (see ``_helper_state``)."""
+    helper = object.__new__(cls)
+    for slot, value in state:
+        object.__setattr__(helper, slot, node if value is OWNER else value)
+    return helper
+
+
+@functools.lru_cache(maxsize=512)
 def _constructors_known(cls: type) -> bool:
     """Whether making an instance of ``cls`` runs only aiobt's code."""
     new: object = cls.__new__
@@ -356,6 +413,8 @@ def _immutable(value: object) -> bool:
 
 
 _ATOMS: Final = (str, int, float, bool, bytes, complex)
+#: The types of most attributes a constructor sets (checked first, by type alone).
+_PLAIN: Final = frozenset({*_ATOMS, type(None), NodeStatus})
 
 
 def construct(element: NodeElement, build: NodeBuilder, name: str, config: NodeConfig) -> TreeNode:
@@ -448,16 +507,15 @@ def watch_blackboards(
     context: TreeContext, blackboard: Blackboard, infos: list[SubtreeInfo]
 ) -> None:
     """Writes to the tree's blackboards from outside a tick wake the tree."""
-    seen: set[int] = set()
-    scopes: list[Blackboard | None] = [info.blackboard for info in infos]
+    scopes: dict[int, Blackboard] = {}
+    for info in infos:
+        if info.blackboard is not None:
+            scopes[id(info.blackboard)] = info.blackboard
     parent = blackboard.parent
     while parent is not None:  # an external "global" blackboard above the main one
-        scopes.append(parent)
+        scopes[id(parent)] = parent
         parent = parent.parent
-    for scope in scopes:
-        if scope is not None and id(scope) not in seen:
-            seen.add(id(scope))
-            scope.add_watcher(context.on_blackboard_write, _in_scope)
+    Blackboard.watch_all(scopes.values(), context.on_blackboard_write, _in_scope)
 
 
 def _in_scope(context: TreeContext) -> bool:
