@@ -15,6 +15,7 @@ import aiobt
 from aiobt._context import TreeContext
 from aiobt.blackboard import Blackboard
 from aiobt.nodes.builtins import BUILTIN_NODES, REQUIRED_PORTS
+from aiobt.nodes.tree_node import Conditions, SharedConditions
 from aiobt.status import NodeType
 from aiobt.xml.model import NodeElement
 
@@ -76,6 +77,8 @@ def normal(value: Any, depth: int = 0) -> Any:
         return "context"
     if isinstance(value, enum.Enum):
         return value
+    if isinstance(value, Conditions):  # a plan's trees share SharedConditions (read only)
+        return ("conditions", state(value, depth))
     if isinstance(value, aiobt.NodeConfig):  # a plan's config also holds the resolved ports
         return [item for item in state(value, depth) if item[0] != "resolved_ports"]
     if isinstance(value, list | tuple):
@@ -94,7 +97,8 @@ def state(obj: Any, depth: int = 0) -> list[tuple[str, Any]]:
     if hasattr(obj, "__dict__"):
         items = list(vars(obj).items())
     else:
-        items = [(slot, getattr(obj, slot, None)) for slot in type(obj).__slots__]
+        slots = [slot for cls in type(obj).__mro__ for slot in vars(cls).get("__slots__", ())]
+        items = [(slot, getattr(obj, slot, None)) for slot in slots]
     return [(name, normal(value, depth)) for name, value in items]
 
 
@@ -105,7 +109,17 @@ def nodes(tree: aiobt.Tree) -> list[tuple[type, list[tuple[str, Any]]]]:
 #: The resolved ports: a plan's trees share them (read only).
 SHARED = ("_port_info", "_inputs", "_outputs")
 #: Values nodes never change (a compiled script or registered function, the XML element).
-SHAREABLE = (str, int, float, enum.Enum, type(None), tuple, types.FunctionType, NodeElement)
+SHAREABLE = (
+    str,
+    int,
+    float,
+    enum.Enum,
+    type(None),
+    tuple,
+    types.FunctionType,
+    NodeElement,
+    SharedConditions,
+)
 
 
 @pytest.mark.parametrize("values", [POINTERS, LITERALS], ids=["pointers", "literals"])

@@ -17,6 +17,7 @@ import aiobt.xml.builder
 from aiobt import NodeStatus, input_port
 from aiobt.errors import PortError, UnknownNodeError, XMLError
 from aiobt.nodes.actions.always_success_node import AlwaysSuccessNode
+from aiobt.nodes.tree_node import Conditions
 from aiobt.xml.plan import TreePlan
 
 SUCCESS = NodeStatus.SUCCESS
@@ -98,7 +99,7 @@ def describe(tree: aiobt.Tree) -> list[tuple[Any, ...]]:
                 dict(config.conditions),
                 None
                 if conditions is None
-                else tuple(getattr(conditions, slot) for slot in conditions.__slots__),
+                else tuple(getattr(conditions, slot) for slot in Conditions.__slots__),
                 node._parent.full_path if node._parent is not None else None,
             )
         )
@@ -138,6 +139,29 @@ def test_the_second_tree_comes_from_the_plan(builds: list[str]) -> None:
     twin = [n for n in first.iter_nodes() if isinstance(n, Count)][-1]
     assert count.config.input_ports is twin.config.input_ports
     assert count._conditions is not twin._conditions
+
+
+def test_a_tick_callback_is_set_on_one_node_of_a_plan() -> None:
+    """The trees of a plan share their nodes' condition scripts until a node is given a
+    tick callback: that node then has conditions of its own."""
+    factory = make_factory()
+    factory.create_tree()
+    one, other = factory.create_tree(), factory.create_tree()
+    node = [n for n in one.iter_nodes() if isinstance(n, Count)][-1]
+    twin = [n for n in other.iter_nodes() if isinstance(n, Count)][-1]
+    assert node._conditions is twin._conditions  # the plan's, read only
+
+    def pre_tick(node: aiobt.TreeNode) -> NodeStatus | None:
+        return None
+
+    node.set_pre_tick_function(pre_tick)
+    assert node._conditions is not None and twin._conditions is not None
+    assert node._conditions.pre_tick is pre_tick
+    assert twin._conditions.pre_tick is None
+    assert node._conditions.skip_if is twin._conditions.skip_if is not None
+    node.set_pre_tick_function(None)
+    assert node._conditions.skip_if is not None  # the scripts stay
+    assert describe(one) == describe(other)
 
 
 async def test_trees_from_a_plan_behave_as_built_ones() -> None:

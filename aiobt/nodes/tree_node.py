@@ -6,7 +6,7 @@ update, in the order of the spec §1.3. It is synchronous; see docs/design.md fo
 
 from __future__ import annotations
 
-__all__ = ("Conditions", "NodeConfig", "TreeNode")
+__all__ = ("Conditions", "NodeConfig", "SharedConditions", "TreeNode")
 
 import functools
 from collections.abc import Callable, Iterator, Mapping
@@ -73,13 +73,28 @@ class Conditions:
         self.tick_monitor: TickMonitorCallback | None = None
 
     def has_any(self) -> bool:
-        return any(getattr(self, slot) is not None for slot in self.__slots__)
+        return any(getattr(self, slot) is not None for slot in Conditions.__slots__)
+
+    def copy(self) -> Conditions:
+        """A copy of its own (a node's, for its tick callbacks)."""
+        conditions = Conditions()
+        for slot in Conditions.__slots__:
+            setattr(conditions, slot, getattr(self, slot))
+        return conditions
 
     @property
     def ticked_always(self) -> bool:
         """A RUNNING node with these is never quiet: ``_while`` is evaluated, and the tick
         callbacks are called, on every tick."""
         return self.while_ is not None or self.pre_tick is not None or self.post_tick is not None
+
+
+class SharedConditions(Conditions):
+    """The pre- and post-condition scripts of one node of a tree plan, shared by the trees
+    made from it (scripts are immutable); a node copies them before a tick callback is set
+    on it (``TreeNode._callbacks``)."""
+
+    __slots__ = ()
 
 
 class _Literal:
@@ -570,6 +585,8 @@ class TreeNode:
         conditions = self._conditions
         if conditions is None:
             conditions = self._conditions = Conditions()
+        elif type(conditions) is SharedConditions:
+            conditions = self._conditions = conditions.copy()
         return conditions
 
     def _drop_callbacks_if_empty(self) -> None:

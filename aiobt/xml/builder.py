@@ -56,6 +56,7 @@ from .plan import (
     declare_entry,
     ensure_recursion_limit,
     node_template,
+    shared_conditions,
     type_name,
     watch_blackboards,
 )
@@ -692,7 +693,7 @@ def _step(frame: _Frame, node: TreeNode, made: _Made, attach: int) -> NodeStep:
         config.conditions,
         node._resolved_ports(),
         tuple(made.entries),
-        tuple(made.conditions),
+        shared_conditions(made.conditions),
         made.opens,
         made.template,
     )

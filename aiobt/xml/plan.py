@@ -26,6 +26,7 @@ __all__ = (
     "declare_entry",
     "instantiate",
     "node_template",
+    "shared_conditions",
 )
 
 import enum
@@ -40,7 +41,7 @@ from typing import TYPE_CHECKING, Any, Final, NamedTuple
 from .._context import TreeContext
 from ..blackboard import Blackboard
 from ..errors import LogicError, PortError, ScriptSyntaxError, XMLError
-from ..nodes.tree_node import Conditions, NodeConfig, ResolvedPorts, TreeNode
+from ..nodes.tree_node import NodeConfig, ResolvedPorts, SharedConditions, TreeNode
 from ..ports import PortsList
 from ..script.nodes import Program
 from ..status import NodeStatus
@@ -126,7 +127,7 @@ class NodeStep(NamedTuple):
         scope: the index of the scope (``Tree.subtrees``) the node lives in.
         build: what builds it: ``build(name, config)``.
         entries: ``(key, type, converter)`` of the entries its ports declare, in order.
-        conditions: ``(Conditions slot, compiled script)`` of its pre/post conditions.
+        conditions: its pre/post conditions (None without any), shared by the plan's trees.
         opens: for an expanded SubTree, the scope its tree lives in (the next scope).
         template: what the node's constructor makes, when it can be replayed (else None:
             ``build`` is called).
@@ -148,7 +149,7 @@ class NodeStep(NamedTuple):
     scripts: dict[str, str]
     resolved_ports: ResolvedPorts | None
     entries: tuple[tuple[str, Any, Callable[[str], object] | None], ...]
-    conditions: tuple[tuple[str, Any], ...]
+    conditions: SharedConditions | None
     opens: ScopeStep | None
     template: NodeTemplate | None
 
@@ -240,16 +241,16 @@ def instantiate(
             values["_context"] = context
             for attribute, kind, owned in fresh:
                 values[attribute] = kind() if owned is None else _owned(kind, owned, node)
-            if conditions:
-                values["_conditions"] = _conditions(conditions)
+            if conditions is not None:
+                values["_conditions"] = conditions
             node.__dict__ = values
         else:
             node = construct(element, build, name, config)
             node.registration_id = registration_id
             node._element = element
             node._context = context
-            if conditions:
-                node._conditions = _conditions(conditions)
+            if conditions is not None:
+                node._conditions = conditions
         scope_nodes[scope_index].append(node)
         if attach == APPEND:
             owner = nodes[parent]
@@ -281,8 +282,11 @@ def instantiate(
     return tree
 
 
-def _conditions(scripts: tuple[tuple[str, Any], ...]) -> Conditions:
-    conditions = Conditions()
+def shared_conditions(scripts: list[tuple[str, Any]]) -> SharedConditions | None:
+    """The conditions of a plan's node: ``(Conditions slot, compiled script)`` set."""
+    if not scripts:
+        return None
+    conditions = SharedConditions()
     for slot, script in scripts:
         setattr(conditions, slot, script)
     return conditions
@@ -371,15 +375,19 @@ def _helper_state(helper: object, node: TreeNode) -> tuple[tuple[str, object], .
 
 def _owned(cls: type, state: tuple[tuple[str, object], ...], node: TreeNode) -> object:
     """A new helper of ``node`` from its state (see ``_helper_state``)."""
-    helper = object.__new__(cls)
+    helper: object = object.__new__(cls)
     for slot, value in state:
         object.__setattr__(helper, slot, node if value is OWNER else value)
     return helper
 
 
-@functools.lru_cache(maxsize=512)
 def _constructors_known(cls: type) -> bool:
     """Whether making an instance of ``cls`` runs only aiobt's code."""
+    return _known_constructors(cls)
+
+
+@functools.lru_cache(maxsize=512)  # classes are hashable; the cache keeps 512 at most
+def _known_constructors(cls: Any) -> bool:
     new: object = cls.__new__
     setattr_: object = cls.__setattr__
     if new is not object.__new__ or setattr_ is not object.__setattr__:
