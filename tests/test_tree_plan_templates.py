@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import enum
 import types
+from collections.abc import Iterator
 from typing import Any, ClassVar
 
 import pytest
@@ -18,6 +19,7 @@ from aiobt.nodes.builtins import BUILTIN_NODES, REQUIRED_PORTS
 from aiobt.nodes.tree_node import Conditions, SharedConditions
 from aiobt.status import NodeType
 from aiobt.xml.model import NodeElement
+from aiobt.xml.plan import TreePlan
 
 #: Port values: blackboard pointers, and literals (constructors cache some of them).
 POINTERS: dict[str, str] = {"if": "true", "code": "x == 1"}
@@ -102,6 +104,10 @@ def state(obj: Any, depth: int = 0) -> list[tuple[str, Any]]:
     return [(name, normal(value, depth)) for name, value in items]
 
 
+def plans(factory: aiobt.BehaviorTreeFactory) -> Iterator[TreePlan]:
+    return (plan for plan, _ in factory._plans.values())
+
+
 def nodes(tree: aiobt.Tree) -> list[tuple[type, list[tuple[str, Any]]]]:
     return [(type(node), state(node)) for node in tree.iter_nodes()]
 
@@ -127,13 +133,15 @@ def test_every_builtin_from_a_plan_is_what_its_constructor_makes(values: dict[st
     text = every_builtin(values)
     factory = aiobt.BehaviorTreeFactory()
     built = factory.create_tree_from_text(text)
-    planned = factory.create_tree_from_text(text)
-    again = factory.create_tree_from_text(text)
-    assert nodes(planned) == nodes(built)
-    assert nodes(again) == nodes(built)
+    # The plan's first tree runs the constructors (and gives the templates), the next ones
+    # are copies of the templates.
+    planned = [factory.create_tree_from_text(text) for _ in range(3)]
+    assert all(nodes(tree) == nodes(built) for tree in planned)
+    assert not all(template is None for template in next(plans(factory)).templates)
+    _, copied, again = planned
     assert {type(node) for node in built.iter_nodes()} == set(BUILTIN_NODES.values())
     first = list(built.iter_nodes())
-    for node, twin in zip(planned.iter_nodes(), again.iter_nodes(), strict=True):
+    for node, twin in zip(copied.iter_nodes(), again.iter_nodes(), strict=True):
         assert node is not twin and node.config is not twin.config
         for (name, value), (_, other) in zip(vars(node).items(), vars(twin).items(), strict=True):
             if name not in SHARED and not isinstance(value, SHAREABLE):
@@ -146,14 +154,14 @@ async def test_trees_from_templates_run_as_built_ones() -> None:
     text = every_builtin(LITERALS, '<ParallelAll max_failures="40">')
     factory = aiobt.BehaviorTreeFactory()
     results = []
-    for _ in range(3):
+    for _ in range(4):
         tree = factory.create_tree_from_text(text)
         tree.root_blackboard().set("k_entry", 1)
         tree.root_blackboard().set("x", 1)
         async with tree:
             status = await tree.tick_once()
             results.append((status, [(n.full_path, n.status) for n in tree.iter_nodes()]))
-    assert results[1:] == results[:1] * 2
+    assert results[1:] == results[:1] * 3
     assert any(status is aiobt.NodeStatus.RUNNING for _, status in results[0][1])
 
 
@@ -187,6 +195,8 @@ def test_a_users_constructor_runs_for_every_tree() -> None:
         "<Counted/><Built/><Inherited/></Sequence></BehaviorTree></root>"
     )
     Counted.made.clear()
-    trees = [factory.create_tree_from_text(text) for _ in range(3)]
-    assert Counted.made == ["Counted::2", "Built::3"] * 3
-    assert [nodes(tree) for tree in trees[1:]] == [nodes(trees[0])] * 2
+    trees = [factory.create_tree_from_text(text) for _ in range(4)]
+    assert Counted.made == ["Counted::2", "Built::3"] * 4
+    assert [nodes(tree) for tree in trees[1:]] == [nodes(trees[0])] * 3
+    templates = next(plans(factory)).templates
+    assert [template is not None for template in templates] == [True, False, False, True]

@@ -49,13 +49,11 @@ from .plan import (
     ROOT,
     SET_CHILD,
     NodeStep,
-    NodeTemplate,
     ScopeStep,
     TreePlan,
     construct,
     declare_entry,
     ensure_recursion_limit,
-    node_template,
     shared_conditions,
     type_name,
     watch_blackboards,
@@ -204,7 +202,7 @@ class _Made:
     registration_id: str
     entries: list[tuple[str, Any, Callable[[str], object] | None]]
     conditions: list[tuple[str, Any]]
-    template: NodeTemplate | None
+    plain: bool
     opens: ScopeStep | None = None
 
 
@@ -369,8 +367,8 @@ class _Builder:
             )
         for port, literal in literals.items():
             node.set_literal(port, literal)
-        template = self._install(node, element, registration_id, conditions, build, plain)
-        return node, _Made(build, name, config, registration_id, entries, conditions, template)
+        self._install(node, element, registration_id, conditions)
+        return node, _Made(build, name, config, registration_id, entries, conditions, plain)
 
     # -- substitution rules -------------------------------------------------------------------
     def _substitute(
@@ -431,15 +429,7 @@ class _Builder:
         element: NodeElement,
         registration_id: str,
         scripts: list[tuple[str, Any]],
-        build: NodeBuilder,
-        plain: bool,
-    ) -> NodeTemplate | None:
-        """Give the node just built its registration ID, element, context and conditions;
-        its template (taken before, from what its constructor alone did)."""
-        template = node_template(node, node.config, build, plain)
-        if template is not None:
-            template.state["registration_id"] = registration_id
-            template.state["_element"] = element
+    ) -> None:
         node.registration_id = registration_id
         node._element = element
         node._context = self.context
@@ -448,7 +438,6 @@ class _Builder:
             for slot, script in scripts:
                 setattr(conditions, slot, script)
             node._conditions = conditions
-        return template
 
     def _script(self, element: NodeElement, attribute: str, code: str) -> Any:
         try:
@@ -579,7 +568,7 @@ class _Builder:
             return SubTreeNode(name, config, subtree_id)
 
         node = build(name, config)
-        template = self._install(node, element, "SubTree", conditions, build, True)
+        self._install(node, element, "SubTree", conditions)
         info = SubtreeInfo(subtree_id, path, child_bb)
         self.subtrees.append(info)
         child = _Frame(
@@ -593,7 +582,7 @@ class _Builder:
             len(self.subtrees) - 1,
         )
         opens = ScopeStep(subtree_id, path, tuple(operations), autoremap)
-        made = _Made(build, name, config, "SubTree", [], conditions, template, opens)
+        made = _Made(build, name, config, "SubTree", [], conditions, True, opens)
         return node, made, [child]
 
     def _substituted_subtree(
@@ -626,8 +615,8 @@ class _Builder:
         node, registration_id, build, plain = self._construct_substitute(
             element, substitute, name, config
         )
-        template = self._install(node, element, registration_id, conditions, build, plain)
-        return node, _Made(build, name, config, registration_id, [], conditions, template)
+        self._install(node, element, registration_id, conditions)
+        return node, _Made(build, name, config, registration_id, [], conditions, plain)
 
     @staticmethod
     def _remap(
@@ -695,7 +684,7 @@ def _step(frame: _Frame, node: TreeNode, made: _Made, attach: int) -> NodeStep:
         tuple(made.entries),
         shared_conditions(made.conditions),
         made.opens,
-        made.template,
+        made.plain,
     )
 
 

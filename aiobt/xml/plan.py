@@ -35,7 +35,7 @@ import sys
 import types
 import weakref
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Final, NamedTuple
 
 from .._context import TreeContext
@@ -129,8 +129,8 @@ class NodeStep(NamedTuple):
         entries: ``(key, type, converter)`` of the entries its ports declare, in order.
         conditions: its pre/post conditions (None without any), shared by the plan's trees.
         opens: for an expanded SubTree, the scope its tree lives in (the next scope).
-        template: what the node's constructor makes, when it can be replayed (else None:
-            ``build`` is called).
+        plain: whether ``build`` only calls the node class's constructor
+            (``NodeRegistration.plain``): what it makes may then be replayed.
     """
 
     parent: int
@@ -151,7 +151,7 @@ class NodeStep(NamedTuple):
     entries: tuple[tuple[str, Any, Callable[[str], object] | None], ...]
     conditions: SharedConditions | None
     opens: ScopeStep | None
-    template: NodeTemplate | None
+    plain: bool
 
 
 @dataclass(frozen=True, slots=True)
@@ -167,6 +167,10 @@ class TreePlan:
             the registry returned them: the plan holds while the registry returns the same.
         uses_runner: whether a node of the tree needs the tree's runner
             (``TreeContext.uses_runner``; the node classes decide, and they are the plan's).
+        templates: the step's templates (None: its constructor runs), one per step once
+            the plan made its first tree (empty until then): taken from the nodes of that
+            tree, the second one of its definition, so that creating a tree the first time
+            does not pay for them.
     """
 
     tree_id: str
@@ -175,6 +179,7 @@ class TreePlan:
     registrations: Mapping[str, NodeRegistration]
     definitions: tuple[tuple[str, TreeDefinition, object], ...]
     uses_runner: bool
+    templates: list[NodeTemplate | None] = field(default_factory=list)
 
     @property
     def size(self) -> int:
@@ -198,27 +203,35 @@ def instantiate(
     append = nodes.append
     new_config = NodeConfig.__new__
     new_object = object.__new__
+    templates: list[NodeTemplate | None] = plan.templates
+    taken: list[NodeTemplate | None] | None = None
+    if not templates:  # the plan's first tree: its nodes give the templates
+        taken = []
+        templates = [None] * len(plan.steps)
     for (
-        parent,
-        attach,
-        scope_index,
-        build,
-        name,
-        element,
-        registration_id,
-        path,
-        uid,
-        input_ports,
-        output_ports,
-        other_attributes,
-        manifest_ports,
-        scripts,
-        resolved_ports,
-        entries,
-        conditions,
-        opens,
+        (
+            parent,
+            attach,
+            scope_index,
+            build,
+            name,
+            element,
+            registration_id,
+            path,
+            uid,
+            input_ports,
+            output_ports,
+            other_attributes,
+            manifest_ports,
+            scripts,
+            resolved_ports,
+            entries,
+            conditions,
+            opens,
+            plain,
+        ),
         template,
-    ) in plan.steps:
+    ) in zip(plan.steps, templates, strict=True):
         scope = scopes[scope_index]
         for key, target, converter in entries:
             declare_entry(element, scope, key, target, converter)
@@ -246,6 +259,8 @@ def instantiate(
             node.__dict__ = values
         else:
             node = construct(element, build, name, config)
+            if taken is not None:
+                taken.append(_taken(node, config, build, plain, registration_id, element))
             node.registration_id = registration_id
             node._element = element
             node._context = context
@@ -277,6 +292,8 @@ def instantiate(
             scope_nodes.append(info.nodes)
     ensure_recursion_limit(plan.depth)
     watch_blackboards(context, blackboard, infos)
+    if taken is not None:
+        plan.templates[:] = taken
     tree = Tree(nodes[0], context, infos, uses_runner=plan.uses_runner)
     REGISTRATIONS[tree] = plan.registrations
     return tree
@@ -290,6 +307,22 @@ def shared_conditions(scripts: list[tuple[str, Any]]) -> SharedConditions | None
     for slot, script in scripts:
         setattr(conditions, slot, script)
     return conditions
+
+
+def _taken(
+    node: TreeNode,
+    config: NodeConfig,
+    build: NodeBuilder,
+    plain: bool,
+    registration_id: str,
+    element: NodeElement,
+) -> NodeTemplate | None:
+    """The template of ``node``, just built for ``registration_id`` at ``element``."""
+    template = node_template(node, config, build, plain)
+    if template is not None:
+        template.state["registration_id"] = registration_id
+        template.state["_element"] = element
+    return template
 
 
 def node_template(
