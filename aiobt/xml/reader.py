@@ -486,17 +486,9 @@ class _Frame:
     next_include: int = 0
 
 
-@dataclass(slots=True)
-class _NodeHeader:
-    """What the pre-order visit of a node element found; completed in post-order."""
-
-    tag: str
-    node_id: str
-    explicit: bool
-    subtree_id: str | None
-    attributes: tuple[tuple[str, str], ...]
-    line: int
-    child_count: int
+#: What the pre-order visit of a node element found, completed in post-order: its tag,
+#: node ID, explicit form, SubTree ID, attributes (without ``ID``), line and child count.
+_NodeHeader: TypeAlias = tuple[str, str, bool, "str | None", tuple[tuple[str, str], ...], int, int]
 
 
 class _Reader:
@@ -751,35 +743,37 @@ class _Reader:
         Iterative on purpose: an explicit stack visits each element twice, checking it in
         pre-order (so the first error in document order is reported) and building it in
         post-order (its children are then complete, on top of ``built``). No recursion means
-        no ``RecursionError``, whatever the nesting the parser let through.
+        no ``RecursionError``, whatever the nesting the parser let through. The hottest loop
+        of reading a text: an element's header is a plain tuple (see ``_node_header``).
         """
         built: list[NodeElement] = []
         stack: list[tuple[etree._Element, int, _NodeHeader | None]] = [(top, 1, None)]
+        pop = stack.pop
+        push = stack.append
+        node_header = self._node_header
         while stack:
-            element, depth, header = stack.pop()
+            element, depth, header = pop()
             if header is None:
-                children = _child_elements(element)
-                header = self._node_header(element, children, depth, filename, line_of)
-                stack.append((element, depth, header))
-                stack.extend((child, depth + 1, None) for child in reversed(children))
+                children = list(element)
+                for child in children:
+                    kind: object = child.tag
+                    if not isinstance(kind, str):  # see _child_elements
+                        children = _child_elements(element)
+                        break
+                push((element, depth, node_header(element, children, depth, filename, line_of)))
+                children.reverse()
+                depth += 1
+                for child in children:
+                    push((child, depth, None))
                 continue
-            count = header.child_count
+            tag, node_id, explicit, subtree_id, attributes, line, count = header
             if count:
                 kids = tuple(built[-count:])
                 del built[-count:]
             else:
                 kids = ()
             built.append(
-                NodeElement(
-                    tag=header.tag,
-                    node_id=header.node_id,
-                    explicit=header.explicit,
-                    subtree_id=header.subtree_id,
-                    attributes=header.attributes,
-                    children=kids,
-                    filename=filename,
-                    line=header.line,
-                )
+                NodeElement(tag, node_id, explicit, subtree_id, attributes, kids, filename, line)
             )
         return built[0]
 
@@ -800,13 +794,23 @@ class _Reader:
                 filename=filename,
                 line=line,
             )
-        tag = _written_name(element)
-        attributes = _written_attributes(element)
+        tag = element.tag
+        if tag[:1] == "{":
+            tag = _written_name(element)
+        attributes: list[tuple[str, str]] = element.items()  # type: ignore[assignment]
         id_value: str | None = None
+        named = False
         for key, value in attributes:
-            if key == "ID":
-                id_value = value
+            if key[:1] == "{":
+                attributes = _written_attributes(element)
+                id_value = next((value for key, value in attributes if key == "ID"), None)
+                named = any(key == "name" for key, _ in attributes)
                 break
+            if key == "ID":
+                if id_value is None:
+                    id_value = value
+            elif key == "name":
+                named = True
         subtree_id: str | None = None
         if tag == SUBTREE_TAG:
             if not id_value:
@@ -845,18 +849,15 @@ class _Reader:
                     line=line,
                 )
             node_id, explicit = tag, False
-        for key, value in attributes:
-            if key == "name":
-                _check_instance_name(value, filename, line)
-        return _NodeHeader(
-            tag=tag,
-            node_id=node_id,
-            explicit=explicit,
-            subtree_id=subtree_id,
-            attributes=tuple((key, value) for key, value in attributes if key != "ID"),
-            line=line,
-            child_count=len(children),
-        )
+        if named:
+            for key, value in attributes:
+                if key == "name":
+                    _check_instance_name(value, filename, line)
+        if id_value is None:
+            kept = tuple(attributes)
+        else:
+            kept = tuple((key, value) for key, value in attributes if key != "ID")
+        return (tag, node_id, explicit, subtree_id, kept, line, len(children))
 
     @staticmethod
     def _read_models(
