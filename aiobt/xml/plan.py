@@ -36,7 +36,7 @@ import types
 import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Final, NamedTuple
+from typing import TYPE_CHECKING, Any, Final, NamedTuple, TypeAlias
 
 from .._context import TreeContext
 from ..blackboard import Blackboard
@@ -91,6 +91,10 @@ class ScopeStep:
     autoremap: bool
 
 
+#: How to fill a new helper's slots: ``(the slot's setter, value)`` (see ``NodeTemplate``).
+_HelperState: TypeAlias = tuple[tuple[Callable[[object, object], None], object], ...]
+
+
 class NodeTemplate(NamedTuple):
     """A node's state right after its constructor ran, for a class whose constructors are
     all aiobt's (see :func:`node_template`): :func:`instantiate` gives a new instance a
@@ -103,13 +107,13 @@ class NodeTemplate(NamedTuple):
         fresh: ``(attribute, type, state)`` of the attributes that hold an object of the
             node's own, made anew for each node: an empty container (``children``, a
             Parallel's sets...) when ``state`` is None, else a helper of aiobt's (a Script's
-            code, a Timeout's ``msec``) given ``state``: ``(slot, value)``, the value
-            ``OWNER`` standing for the node.
+            code, a Timeout's ``msec``) given ``state``: ``(the slot's setter, value)``, the
+            value ``OWNER`` standing for the node.
     """
 
     cls: type[TreeNode]
     state: dict[str, object]
-    fresh: tuple[tuple[str, type, tuple[tuple[str, object], ...] | None], ...]
+    fresh: tuple[tuple[str, type, _HelperState | None], ...]
 
 
 #: In a helper's state (``NodeTemplate.fresh``): the node that owns it.
@@ -350,7 +354,7 @@ def node_template(
         return None
     _, port_info, inputs, outputs = node._resolved_ports()
     fixed: list[object] | None = None
-    fresh: list[tuple[str, type, tuple[tuple[str, object], ...] | None]] = []
+    fresh: list[tuple[str, type, _HelperState | None]] = []
     for attribute, value in state.items():
         if (
             type(value) in _PLAIN
@@ -380,7 +384,7 @@ def node_template(
 _CONTAINERS: Final = (list, dict, set)
 
 
-def _helper_state(helper: object, node: TreeNode) -> tuple[tuple[str, object], ...] | None:
+def _helper_state(helper: object, node: TreeNode) -> _HelperState | None:
     """The state of ``helper``, an object the node's constructor made (a Script's code),
     when a copy of it may stand for it: an instance with ``__slots__`` of a class of aiobt's
     (made without its constructor), whose slots hold the node or immutable values."""
@@ -393,7 +397,7 @@ def _helper_state(helper: object, node: TreeNode) -> tuple[tuple[str, object], .
         or cls.__mro__[1:] != (object,)
     ):
         return None
-    items: list[tuple[str, object]] = []
+    items: list[tuple[Callable[[object, object], None], object]] = []
     for slot in slots:
         value = getattr(helper, slot, OWNER)
         if value is OWNER:
@@ -402,15 +406,17 @@ def _helper_state(helper: object, node: TreeNode) -> tuple[tuple[str, object], .
             value = OWNER
         elif not _immutable(value):
             return None
-        items.append((slot, value))
+        items.append((vars(cls)[slot].__set__, value))
     return tuple(items)
 
 
-def _owned(cls: type, state: tuple[tuple[str, object], ...], node: TreeNode) -> object:
+def _owned(
+    cls: type, state: tuple[tuple[Callable[[object, object], None], object], ...], node: TreeNode
+) -> object:
     """A new helper of ``node`` from its state (see ``_helper_state``)."""
     helper: object = object.__new__(cls)
-    for slot, value in state:
-        object.__setattr__(helper, slot, node if value is OWNER else value)
+    for set_slot, value in state:
+        set_slot(helper, node if value is OWNER else value)
     return helper
 
 
