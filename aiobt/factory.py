@@ -12,8 +12,7 @@ import gc
 import inspect
 import warnings
 from collections import OrderedDict
-from collections.abc import Callable, Iterable, Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -77,18 +76,25 @@ def _check_ports(registration_id: str, ports: Iterable[PortInfo]) -> tuple[PortI
     return result
 
 
-@contextmanager
-def _collector_paused() -> Iterator[None]:
+class _CollectorPaused:
     """Parsing a text and creating a tree make many objects and almost no garbage: the
     cyclic collector, which would walk the objects made so far again and again (all of a
-    large tree, several times), waits until they are made."""
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
+    large tree, several times), waits until they are made. (A class, not a generator
+    context manager: it is entered for every tree created.)"""
+
+    __slots__ = ("enabled",)
+
+    def __enter__(self) -> None:
+        self.enabled = gc.isenabled()
+        gc.disable()
+
+    def __exit__(self, *exc: object) -> None:
+        if self.enabled:
             gc.enable()
+
+
+def _collector_paused() -> _CollectorPaused:
+    return _CollectorPaused()
 
 
 class BehaviorTreeFactory:
@@ -510,11 +516,14 @@ class BehaviorTreeFactory:
 
     def _holds(self, plan: TreePlan, generation: tuple[int, int]) -> bool:
         """Whether ``plan`` still creates the tree its definitions describe."""
-        return generation == (self._version, converters_generation()) and all(
-            self._trees.get(tree_id) is definition
-            and self._subtree_models.get(tree_id, _NO_PORTS) is ports
-            for tree_id, definition, ports in plan.definitions
-        )
+        if generation != (self._version, converters_generation()):
+            return False
+        trees = self._trees
+        models = self._subtree_models
+        for tree_id, definition, ports in plan.definitions:  # a loop: no generator per call
+            if trees.get(tree_id) is not definition or models.get(tree_id, _NO_PORTS) is not ports:
+                return False
+        return True
 
     def _keep_plan(self, key: tuple[str, int], plan: TreePlan, generation: tuple[int, int]) -> None:
         if plan.size > PLAN_CACHE_NODES:

@@ -9,7 +9,7 @@ import asyncio
 import enum
 import math
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from types import TracebackType
 from typing import TYPE_CHECKING
@@ -25,6 +25,7 @@ from .status import NodeStatus
 from .tree_run import TreeRun
 
 if TYPE_CHECKING:
+    from ._registry import NodeRegistration
     from .blackboard import Blackboard
     from .nodes.tree_node import TreeNode
 
@@ -106,9 +107,15 @@ class Tree:
         subtrees: list[SubtreeInfo],
         *,
         uses_runner: bool | None = None,
+        registrations: Mapping[str, NodeRegistration] | None = None,
     ) -> None:
         """A tree of ``root``; ``uses_runner``: whether a node needs the runner, when known
-        (a tree plan knows it), else found from the nodes' classes."""
+        (a tree plan knows it), else found from the nodes' classes; ``registrations``: the
+        factory's registrations when it was created (BT.CPP ``Tree::manifests``: the node
+        models written with it)."""
+        self._registrations: Mapping[str, NodeRegistration] = (
+            registrations if registrations is not None else {}
+        )
         self.root_node = root
         self.subtrees = subtrees
         self._context = context

@@ -45,7 +45,6 @@ from .plan import (
     ADD_CHILD,
     APPEND,
     MAX_TREE_DEPTH,
-    REGISTRATIONS,
     ROOT,
     SET_CHILD,
     NodeStep,
@@ -91,7 +90,7 @@ _TRUE_WORDS: Final = {
 
 def registrations_of(tree: Tree) -> Mapping[str, NodeRegistration]:
     """The registrations of the factory that created ``tree``, as they were then."""
-    return REGISTRATIONS.get(tree, {})
+    return tree._registrations
 
 
 def _where(element: NodeElement) -> str:
@@ -262,9 +261,8 @@ class _Builder:
         assert root is not None
         ensure_recursion_limit(deepest)
         watch_blackboards(self.context, self.blackboard, self.subtrees)
-        tree = Tree(root, self.context, self.subtrees)
         registrations = self.factory.registrations()
-        REGISTRATIONS[tree] = registrations
+        tree = Tree(root, self.context, self.subtrees, registrations=registrations)
         plan = TreePlan(
             tree_id,
             tuple(steps),

@@ -33,7 +33,6 @@ import enum
 import functools
 import sys
 import types
-import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Final, NamedTuple, TypeAlias
@@ -64,12 +63,6 @@ ROOT: Final = 0
 ADD_CHILD: Final = 1
 SET_CHILD: Final = 2
 APPEND: Final = 3
-
-#: The factory's registrations when each tree was created (BT.CPP ``Tree::manifests``), kept
-#: beside the tree: the node models written with it (``write_tree_to_xml``).
-REGISTRATIONS: weakref.WeakKeyDictionary[Tree, Mapping[str, NodeRegistration]] = (
-    weakref.WeakKeyDictionary()
-)
 
 
 @dataclass(frozen=True, slots=True)
@@ -298,9 +291,9 @@ def instantiate(
     watch_blackboards(context, blackboard, infos)
     if taken is not None:
         plan.templates[:] = taken
-    tree = Tree(nodes[0], context, infos, uses_runner=plan.uses_runner)
-    REGISTRATIONS[tree] = plan.registrations
-    return tree
+    return Tree(
+        nodes[0], context, infos, uses_runner=plan.uses_runner, registrations=plan.registrations
+    )
 
 
 def shared_conditions(scripts: list[tuple[str, Any]]) -> SharedConditions | None:
