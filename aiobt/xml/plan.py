@@ -31,6 +31,7 @@ __all__ = (
 
 import enum
 import functools
+import keyword
 import sys
 import types
 from collections.abc import Callable, Mapping
@@ -90,14 +91,21 @@ _HelperState: TypeAlias = tuple[tuple[Callable[[object, object], None], object],
 
 class NodeTemplate(NamedTuple):
     """A node's state right after its constructor ran, for a class whose constructors are
-    all aiobt's (see :func:`node_template`): :func:`instantiate` gives a new instance a
-    copy of it instead of running the constructors again.
+    all aiobt's (see :func:`node_template`): :func:`instantiate` gives a new instance that
+    state instead of running the constructors again.
+
+    The state is stored with the attributes' own ``STORE_ATTR`` in the order the
+    constructors set them (``fill``, see ``_filler``): the instance keeps its attributes
+    inline, as one its constructor made (an instance given a whole ``__dict__`` reads its
+    attributes markedly slower, which the ticks would pay).
 
     Attributes:
         cls: the node's class.
-        state: its ``__dict__``, with its registration ID and element; ``config`` and
-            ``_context`` are replaced per tree.
-        fresh: ``(attribute, type, state)`` of the attributes that hold an object of the
+        fill: ``fill(node, values)`` sets the attributes, in order.
+        values: their values, with its registration ID and element; ``config``,
+            ``_context`` and ``_conditions`` (at ``config_at``, ``context_at``,
+            ``conditions_at``) are replaced per tree.
+        fresh: ``(index, type, state)`` of the attributes that hold an object of the
             node's own, made anew for each node: an empty container (``children``, a
             Parallel's sets...) when ``state`` is None, else a helper of aiobt's (a Script's
             code, a Timeout's ``msec``) given ``state``: ``(the slot's setter, value)``, the
@@ -105,8 +113,12 @@ class NodeTemplate(NamedTuple):
     """
 
     cls: type[TreeNode]
-    state: dict[str, object]
-    fresh: tuple[tuple[str, type, _HelperState | None], ...]
+    fill: Callable[[TreeNode, list[object]], None]
+    values: tuple[object, ...]
+    config_at: int
+    context_at: int
+    conditions_at: int
+    fresh: tuple[tuple[int, type, _HelperState | None], ...]
 
 
 #: In a helper's state (``NodeTemplate.fresh``): the node that owns it.
@@ -244,20 +256,19 @@ def instantiate(
         config.conditions = scripts
         config.resolved_ports = resolved_ports
         if template is not None:
-            cls, state, fresh = template
+            cls, fill, constants, config_at, context_at, conditions_at, fresh = template
             node = new_object(cls)
-            values = state.copy()  # shares the class's keys, as the constructor's would
-            values["config"] = config
-            values["_context"] = context
-            for attribute, kind, owned in fresh:
-                values[attribute] = kind() if owned is None else _owned(kind, owned, node)
-            if conditions is not None:
-                values["_conditions"] = conditions
-            node.__dict__ = values
+            values = [*constants]
+            values[config_at] = config
+            values[context_at] = context
+            values[conditions_at] = conditions
+            for index, kind, owned in fresh:
+                values[index] = kind() if owned is None else _owned(kind, owned, node)
+            fill(node, values)
         else:
             node = construct(element, build, name, config)
             if taken is not None:
-                taken.append(_taken(node, config, build, plain, registration_id, element))
+                taken.append(node_template(node, config, build, plain, registration_id, element))
             node.registration_id = registration_id
             node._element = element
             node._context = context
@@ -306,7 +317,7 @@ def shared_conditions(scripts: list[tuple[str, Any]]) -> SharedConditions | None
     return conditions
 
 
-def _taken(
+def node_template(
     node: TreeNode,
     config: NodeConfig,
     build: NodeBuilder,
@@ -314,20 +325,10 @@ def _taken(
     registration_id: str,
     element: NodeElement,
 ) -> NodeTemplate | None:
-    """The template of ``node``, just built for ``registration_id`` at ``element``."""
-    template = node_template(node, config, build, plain)
-    if template is not None:
-        template.state["registration_id"] = registration_id
-        template.state["_element"] = element
-    return template
-
-
-def node_template(
-    node: TreeNode, config: NodeConfig, build: NodeBuilder, plain: bool
-) -> NodeTemplate | None:
-    """What :func:`instantiate` may copy instead of calling ``build(name, config)`` again, for
-    ``node`` just built by it (before the builder installs it in its tree); None when the
-    constructor must run again (as BT.CPP calls it for every tree).
+    """What :func:`instantiate` may replay instead of calling ``build(name, config)`` again,
+    for ``node`` just built by it for ``registration_id`` at ``element`` (before it is
+    installed in its tree); None when the constructor must run again (as BT.CPP calls it
+    for every tree).
 
     Only for a ``plain`` builder (it only calls the class's constructor, see
     ``NodeRegistration.plain``) of a class whose ``__init__``, ``__new__`` and
@@ -342,13 +343,22 @@ def node_template(
     cls = type(node)
     if not plain or not _constructors_known(cls):
         return None
-    state = getattr(node, "__dict__", None)
-    if type(state) is not dict:
+    # The state is read from a twin built alike: reading an instance's ``__dict__`` makes
+    # it hold one, and read its attributes slower; ``node`` itself is left alone.
+    try:
+        twin = build(node.name, config)
+    except Exception:  # it built once; else: no template, the constructor runs
         return None
-    _, port_info, inputs, outputs = node._resolved_ports()
+    state = getattr(twin, "__dict__", None)
+    if type(twin) is not cls or type(state) is not dict:
+        return None
+    _, port_info, inputs, outputs = twin._resolved_ports()
     fixed: list[object] | None = None
-    fresh: list[tuple[str, type, _HelperState | None]] = []
-    for attribute, value in state.items():
+    names = tuple(state)
+    if not all(_is_attribute_name(name) for name in names) or not set(names) >= _NODE_SLOTS:
+        return None
+    fresh: list[tuple[int, type, _HelperState | None]] = []
+    for index, value in enumerate(state.values()):
         if (
             type(value) in _PLAIN
             or value is config
@@ -362,15 +372,47 @@ def node_template(
         if any(value is argument for argument in fixed) or _immutable(value):
             continue
         if type(value) in _CONTAINERS and not value:
-            fresh.append((attribute, type(value), None))
+            fresh.append((index, type(value), None))
             continue
-        owned = _helper_state(value, node)
+        owned = _helper_state(value, twin)
         if owned is None:
             return None
-        fresh.append((attribute, type(value), owned))
-    template = state.copy()  # dict.copy() keeps the shared keys of an instance's dict
-    template["config"] = None
-    return NodeTemplate(cls, template, tuple(fresh))
+        fresh.append((index, type(value), owned))
+    constants = dict(state)
+    constants["registration_id"] = registration_id
+    constants["_element"] = element
+    return NodeTemplate(
+        cls,
+        _filler(names),
+        tuple(constants.values()),
+        names.index("config"),
+        names.index("_context"),
+        names.index("_conditions"),
+        tuple(fresh),
+    )
+
+
+#: What ``TreeNode.__init__`` sets, and a template replaces or relies on.
+_NODE_SLOTS: Final = frozenset({"config", "_context", "_conditions", "registration_id", "_element"})
+
+
+def _is_attribute_name(name: object) -> bool:
+    return isinstance(name, str) and name.isidentifier() and not keyword.iskeyword(name)
+
+
+@functools.lru_cache(maxsize=256)
+def _filler(names: tuple[str, ...]) -> Callable[[TreeNode, list[object]], None]:
+    """``fill(node, values)``: ``node.<name> = value`` for each name, in order, as one
+    tuple assignment (a constructor's own ``STORE_ATTR``: the attributes stay inline).
+
+    The source is made of attribute names that aiobt's constructors set (checked to be
+    identifiers), as ``dataclasses`` makes ``__init__``; never of the user's text.
+    """
+    targets = ", ".join(f"node.{name}" for name in names)
+    namespace: dict[str, Any] = {}
+    exec(f"def fill(node, values):\n    {targets}, = values\n", namespace)
+    fill: Callable[[TreeNode, list[object]], None] = namespace["fill"]
+    return fill
 
 
 #: Containers a constructor may start empty (a new one per node).
