@@ -6,6 +6,7 @@ built-in; a constructor of the user's runs again for every tree, as in BT.CPP.""
 from __future__ import annotations
 
 import enum
+import gc
 import types
 from collections.abc import Iterator
 from typing import Any, ClassVar
@@ -163,6 +164,22 @@ async def test_trees_from_templates_run_as_built_ones() -> None:
             results.append((status, [(n.full_path, n.status) for n in tree.iter_nodes()]))
     assert results[1:] == results[:1] * 3
     assert any(status is aiobt.NodeStatus.RUNNING for _, status in results[0][1])
+
+
+def inline(node: aiobt.TreeNode) -> bool:
+    """Whether the collector sees ``node``'s attributes themselves (its values are inline)
+    rather than a ``__dict__`` of its own; asked without reading ``__dict__``."""
+    return any(referent is node.config for referent in gc.get_referents(node))
+
+
+def test_nodes_from_templates_keep_their_attributes_as_constructed_ones() -> None:
+    """A node given a whole ``__dict__`` reads its attributes slower than one whose
+    constructor set them: the ticks of a tree from a plan must not pay for that."""
+    text = every_builtin(LITERALS)
+    factory = aiobt.BehaviorTreeFactory()
+    trees = [factory.create_tree_from_text(text) for _ in range(3)]
+    layouts = [[inline(node) for node in tree.iter_nodes()] for tree in trees]
+    assert layouts[1] == layouts[0] and layouts[2] == layouts[0]
 
 
 class Counted(aiobt.SyncActionNode):
