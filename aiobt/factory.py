@@ -12,8 +12,7 @@ import gc
 import inspect
 import warnings
 from collections import OrderedDict
-from collections.abc import Callable, Iterable, Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -77,18 +76,25 @@ def _check_ports(registration_id: str, ports: Iterable[PortInfo]) -> tuple[PortI
     return result
 
 
-@contextmanager
-def _collector_paused() -> Iterator[None]:
+class _CollectorPaused:
     """Parsing a text and creating a tree make many objects and almost no garbage: the
     cyclic collector, which would walk the objects made so far again and again (all of a
-    large tree, several times), waits until they are made."""
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
+    large tree, several times), waits until they are made. (A class, not a generator
+    context manager: it is entered for every tree created.)"""
+
+    __slots__ = ("enabled",)
+
+    def __enter__(self) -> None:
+        self.enabled = gc.isenabled()
+        gc.disable()
+
+    def __exit__(self, *exc: object) -> None:
+        if self.enabled:
             gc.enable()
+
+
+def _collector_paused() -> _CollectorPaused:
+    return _CollectorPaused()
 
 
 class BehaviorTreeFactory:
@@ -135,7 +141,12 @@ class BehaviorTreeFactory:
         self._plan_nodes = 0
         for registration_id, node_class in BUILTIN_NODES.items():
             self._register(
-                registration_id, node_class, node_class, node_class.provided_ports(), builtin=True
+                registration_id,
+                node_class,
+                node_class,
+                node_class.provided_ports(),
+                builtin=True,
+                plain=True,
             )
 
     # -- node registration --------------------------------------------------------------------
@@ -149,6 +160,7 @@ class BehaviorTreeFactory:
         node_type: NodeType | None = None,
         builtin: bool = False,
         description: str = "",
+        plain: bool = False,
     ) -> None:
         if not registration_id:
             raise RegistrationError(f"invalid registration ID {registration_id!r}")
@@ -165,7 +177,7 @@ class BehaviorTreeFactory:
             description,
         )
         self._registrations[registration_id] = NodeRegistration(
-            manifest, builder, node_class, builtin
+            manifest, builder, node_class, builtin, plain
         )
         self._changed()
 
@@ -197,7 +209,7 @@ class BehaviorTreeFactory:
                 "decorator base class"
             )
         declared = node_class.provided_ports() if ports is None else ports
-        self._register(registration_id, node_class, node_class, declared)
+        self._register(registration_id, node_class, node_class, declared, plain=True)
 
     def register_builder(
         self,
@@ -228,13 +240,13 @@ class BehaviorTreeFactory:
             def build_coroutine(name: str, config: NodeConfig) -> TreeNode:
                 return CoroActionNode(name, config, function)
 
-            self._register(registration_id, CoroActionNode, build_coroutine, ports)
+            self._register(registration_id, CoroActionNode, build_coroutine, ports, plain=True)
         else:
 
             def build_simple(name: str, config: NodeConfig) -> TreeNode:
                 return SimpleActionNode(name, config, function)
 
-            self._register(registration_id, SimpleActionNode, build_simple, ports)
+            self._register(registration_id, SimpleActionNode, build_simple, ports, plain=True)
 
     def register_simple_condition(
         self,
@@ -254,13 +266,14 @@ class BehaviorTreeFactory:
                 build_coroutine,
                 ports,
                 node_type=NodeType.CONDITION,
+                plain=True,
             )
         else:
 
             def build_simple(name: str, config: NodeConfig) -> TreeNode:
                 return SimpleConditionNode(name, config, function)
 
-            self._register(registration_id, SimpleConditionNode, build_simple, ports)
+            self._register(registration_id, SimpleConditionNode, build_simple, ports, plain=True)
 
     def action(self, registration_id: str, ports: Iterable[PortInfo] = ()) -> Callable[[F], F]:
         """Decorator form of ``register_simple_action``."""
@@ -503,11 +516,14 @@ class BehaviorTreeFactory:
 
     def _holds(self, plan: TreePlan, generation: tuple[int, int]) -> bool:
         """Whether ``plan`` still creates the tree its definitions describe."""
-        return generation == (self._version, converters_generation()) and all(
-            self._trees.get(tree_id) is definition
-            and self._subtree_models.get(tree_id, _NO_PORTS) is ports
-            for tree_id, definition, ports in plan.definitions
-        )
+        if generation != (self._version, converters_generation()):
+            return False
+        trees = self._trees
+        models = self._subtree_models
+        for tree_id, definition, ports in plan.definitions:  # a loop: no generator per call
+            if trees.get(tree_id) is not definition or models.get(tree_id, _NO_PORTS) is not ports:
+                return False
+        return True
 
     def _keep_plan(self, key: tuple[str, int], plan: TreePlan, generation: tuple[int, int]) -> None:
         if plan.size > PLAN_CACHE_NODES:

@@ -9,7 +9,7 @@ import asyncio
 import enum
 import math
 import threading
-from collections.abc import Callable, Coroutine, Iterator
+from collections.abc import Callable, Coroutine, Iterator, Mapping
 from dataclasses import dataclass, field
 from types import TracebackType
 from typing import TYPE_CHECKING
@@ -25,6 +25,7 @@ from .status import NodeStatus
 from .tree_run import TreeRun
 
 if TYPE_CHECKING:
+    from ._registry import NodeRegistration
     from .blackboard import Blackboard
     from .nodes.tree_node import TreeNode
 
@@ -99,7 +100,22 @@ class Tree:
     ``tick_while_running()`` and ``run()`` open that scope themselves when needed.
     """
 
-    def __init__(self, root: TreeNode, context: TreeContext, subtrees: list[SubtreeInfo]) -> None:
+    def __init__(
+        self,
+        root: TreeNode,
+        context: TreeContext,
+        subtrees: list[SubtreeInfo],
+        *,
+        uses_runner: bool | None = None,
+        registrations: Mapping[str, NodeRegistration] | None = None,
+    ) -> None:
+        """A tree of ``root``; ``uses_runner``: whether a node needs the runner, when known
+        (a tree plan knows it), else found from the nodes' classes; ``registrations``: the
+        factory's registrations when it was created (BT.CPP ``Tree::manifests``: the node
+        models written with it)."""
+        self._registrations: Mapping[str, NodeRegistration] = (
+            registrations if registrations is not None else {}
+        )
         self.root_node = root
         self.subtrees = subtrees
         self._context = context
@@ -112,9 +128,13 @@ class Tree:
         self._halt_requests: list[_HaltRequest] = []
         self._status = IDLE
         self._last_result: NodeStatus | None = None
-        context.uses_runner = any(
-            getattr(type(node), "_needs_runner", False) for info in subtrees for node in info.nodes
-        ) or getattr(type(root), "_needs_runner", False)
+        if uses_runner is None:
+            uses_runner = any(
+                getattr(type(node), "_needs_runner", False)
+                for info in subtrees
+                for node in info.nodes
+            ) or getattr(type(root), "_needs_runner", False)
+        context.uses_runner = uses_runner
 
     # -- scope --------------------------------------------------------------------------------
     async def __aenter__(self) -> Tree:

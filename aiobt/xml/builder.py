@@ -45,7 +45,6 @@ from .plan import (
     ADD_CHILD,
     APPEND,
     MAX_TREE_DEPTH,
-    REGISTRATIONS,
     ROOT,
     SET_CHILD,
     NodeStep,
@@ -54,6 +53,7 @@ from .plan import (
     construct,
     declare_entry,
     ensure_recursion_limit,
+    shared_conditions,
     type_name,
     watch_blackboards,
 )
@@ -90,7 +90,7 @@ _TRUE_WORDS: Final = {
 
 def registrations_of(tree: Tree) -> Mapping[str, NodeRegistration]:
     """The registrations of the factory that created ``tree``, as they were then."""
-    return REGISTRATIONS.get(tree, {})
+    return tree._registrations
 
 
 def _where(element: NodeElement) -> str:
@@ -201,6 +201,7 @@ class _Made:
     registration_id: str
     entries: list[tuple[str, Any, Callable[[str], object] | None]]
     conditions: list[tuple[str, Any]]
+    plain: bool
     opens: ScopeStep | None = None
 
 
@@ -260,15 +261,15 @@ class _Builder:
         assert root is not None
         ensure_recursion_limit(deepest)
         watch_blackboards(self.context, self.blackboard, self.subtrees)
-        tree = Tree(root, self.context, self.subtrees)
         registrations = self.factory.registrations()
-        REGISTRATIONS[tree] = registrations
+        tree = Tree(root, self.context, self.subtrees, registrations=registrations)
         plan = TreePlan(
             tree_id,
             tuple(steps),
             deepest,
             registrations,
             tuple((key, d, ports) for key, (d, ports) in self.definitions.items()),
+            self.context.uses_runner,
         )
         return tree, plan
 
@@ -355,16 +356,17 @@ class _Builder:
             build = registration.builder
             node = construct(element, build, name, config)
             registration_id = manifest.registration_id
+            plain = registration.plain
             if registration.builtin:
                 _check_required_ports(element, manifest.registration_id, inputs)
         else:
-            node, registration_id, build = self._construct_substitute(
+            node, registration_id, build, plain = self._construct_substitute(
                 element, substitute, name, config
             )
         for port, literal in literals.items():
             node.set_literal(port, literal)
         self._install(node, element, registration_id, conditions)
-        return node, _Made(build, name, config, registration_id, entries, conditions)
+        return node, _Made(build, name, config, registration_id, entries, conditions, plain)
 
     # -- substitution rules -------------------------------------------------------------------
     def _substitute(
@@ -380,8 +382,9 @@ class _Builder:
         substitute: tuple[str, SubstitutionRule],
         name: str,
         config: NodeConfig,
-    ) -> tuple[TreeNode, str, NodeBuilder]:
-        """The node a substitution rule builds instead, its registration ID and builder."""
+    ) -> tuple[TreeNode, str, NodeBuilder, bool]:
+        """The node a substitution rule builds instead, its registration ID, builder, and
+        whether the builder is plain (see ``NodeRegistration.plain``)."""
         filter_, rule = substitute
         if isinstance(rule, TestNodeConfig):
 
@@ -389,7 +392,7 @@ class _Builder:
                 return TestNode(name, config, rule)
 
             try:
-                return build_test_node(name, config), "TestNode", build_test_node
+                return build_test_node(name, config), "TestNode", build_test_node, True
             except ScriptSyntaxError as exc:
                 raise exc.located(f"{_where(element)}, substitution rule [{filter_}]") from None
             except LogicError as exc:
@@ -416,7 +419,7 @@ class _Builder:
                 line=element.line,
             )
         build = registration.builder
-        return construct(element, build, name, config), rule, build
+        return construct(element, build, name, config), rule, build, registration.plain
 
     def _install(
         self,
@@ -577,7 +580,8 @@ class _Builder:
             len(self.subtrees) - 1,
         )
         opens = ScopeStep(subtree_id, path, tuple(operations), autoremap)
-        return node, _Made(build, name, config, "SubTree", [], conditions, opens), [child]
+        made = _Made(build, name, config, "SubTree", [], conditions, True, opens)
+        return node, made, [child]
 
     def _substituted_subtree(
         self, frame: _Frame, name: str, node_path: str, uid: int
@@ -606,9 +610,11 @@ class _Builder:
             uid=uid,
             conditions=scripts,
         )
-        node, registration_id, build = self._construct_substitute(element, substitute, name, config)
+        node, registration_id, build, plain = self._construct_substitute(
+            element, substitute, name, config
+        )
         self._install(node, element, registration_id, conditions)
-        return node, _Made(build, name, config, registration_id, [], conditions)
+        return node, _Made(build, name, config, registration_id, [], conditions, plain)
 
     @staticmethod
     def _remap(
@@ -674,8 +680,9 @@ def _step(frame: _Frame, node: TreeNode, made: _Made, attach: int) -> NodeStep:
         config.conditions,
         node._resolved_ports(),
         tuple(made.entries),
-        tuple(made.conditions),
+        shared_conditions(made.conditions),
         made.opens,
+        made.plain,
     )
 
 
