@@ -80,6 +80,8 @@ def normal(value: Any, depth: int = 0) -> Any:
         return "context"
     if isinstance(value, enum.Enum):
         return value
+    if isinstance(value, types.MethodType):  # a callback bound once per node
+        return ("bound", normal(value.__self__, depth), value.__func__)
     if isinstance(value, Conditions):  # a plan's trees share SharedConditions (read only)
         return ("conditions", state(value, depth))
     if isinstance(value, aiobt.NodeConfig):  # a plan's config also holds the resolved ports
@@ -138,6 +140,11 @@ def test_every_builtin_from_a_plan_is_what_its_constructor_makes(values: dict[st
     # are copies of the templates.
     planned = [factory.create_tree_from_text(text) for _ in range(3)]
     assert all(nodes(tree) == nodes(built) for tree in planned)
+    for tree in planned:  # a callback bound once per node is bound to that node, not a twin
+        for node in tree.iter_nodes():
+            for name, value in state(node):
+                if isinstance(value, types.MethodType):
+                    assert value.__self__ is node, (node.full_path, name)
     assert not all(template is None for template in next(plans(factory)).templates)
     _, copied, again = planned
     assert {type(node) for node in built.iter_nodes()} == set(BUILTIN_NODES.values())
