@@ -369,7 +369,7 @@ def sleep_node_rows(rounds: int) -> list[Row]:
         rows.append(_row(name, rounds, ours, bare, "bare asyncio tasks awaiting asyncio.sleep"))
         if n <= 1000:  # BT.CPP's Sleep takes a thread a node
             cpp = partial(_btcpp_time, n, "sleep-node")
-            rows.append(_row(name, rounds, ours, cpp, "BT.CPP (a thread per Sleep)"))
+            rows.append(_row(f"{name} vs BT.CPP", rounds, ours, cpp, "BT.CPP (a thread per Sleep)"))
     return rows
 
 
@@ -377,7 +377,7 @@ def btcpp_coroutine_rows(rounds: int) -> list[Row]:
     """Coroutine actions against BT.CPP's polled stateful actions, wall to completion."""
     return [
         _row(
-            f"asyncio: {n:,} coroutine actions awaiting {label}, wall",
+            f"asyncio: {n:,} coroutine actions awaiting {label}, wall vs BT.CPP",
             1 if kind == "random" else rounds,
             partial(_aiobt_time, n, kind),
             partial(_btcpp_time, n, kind),
@@ -418,7 +418,7 @@ def halt_rows(rounds: int) -> list[Row]:
 def idle_rows() -> list[Row]:
     return [
         Row(
-            "asyncio: CPU while 1,000 armed Timeouts wait 1 s",
+            "asyncio: CPU while 1,000 armed Timeouts wait 1 s vs BT.CPP",
             _ms(aiobt_idle_timeouts()),
             _ms(btcpp_idle_timeouts()),
             "BT.CPP (tree.sleep between ticks)",

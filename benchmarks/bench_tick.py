@@ -298,7 +298,7 @@ def _ratio(a: float, b: float | None) -> str:
     return "   n/a" if b is None else f"{a / b:6.2f}"
 
 
-UNIT = "us/node-tick"
+UNIT = "µs/node-tick"
 
 
 def _json_row(name: str, ours: float, peer: float | None, peer_name: str) -> dict[str, Any]:

@@ -204,7 +204,12 @@ def main() -> None:
         runs[version] = {"python": full, "benches": {}}
         for script in scripts:
             print(f"\n== Python {full}: {script.name}", flush=True)
-            runs[version]["benches"][script.stem] = run_script(python, script)
+            try:
+                runs[version]["benches"][script.stem] = run_script(python, script)
+            except (subprocess.CalledProcessError, subprocess.TimeoutExpired) as exc:
+                # The other scripts and Pythons still run; the failure is in the results.
+                print(f"run_all: {script.name} failed on Python {full}: {exc}", flush=True)
+                runs[version].setdefault("failed", []).append(script.stem)
     fill_oracle(runs)
     results = {
         "date": datetime.date.today().isoformat(),
