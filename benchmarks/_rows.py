@@ -7,29 +7,39 @@ from __future__ import annotations
 import argparse
 import json
 from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any
 
 PEER_NAME = "BT.CPP 4.8.2"
 
 
+def row(
+    name: str, aiobt: float, peer: float | None, peer_name: str | None, unit: str
+) -> dict[str, Any]:
+    """One row: ``ratio`` = aiobt / peer, null without a peer."""
+    return {
+        "name": name,
+        "aiobt": aiobt,
+        "peer": peer,
+        "peer_name": peer_name,
+        "unit": unit,
+        "ratio": aiobt / peer if peer else None,
+    }
+
+
 def rows(
     ours: Mapping[str, float], theirs: Mapping[str, float] | None, unit: Callable[[str], str]
 ) -> list[dict[str, Any]]:
-    """One row per measurement; ``unit(name)`` is the row's unit."""
-    result = []
-    for name, value in ours.items():
-        peer = theirs.get(name) if theirs is not None else None
-        result.append(
-            {
-                "name": name,
-                "aiobt": value,
-                "peer": peer,
-                "peer_name": PEER_NAME,
-                "unit": unit(name),
-                "ratio": value / peer if peer else None,
-            }
-        )
-    return result
+    """One row per measurement against BT.CPP; ``unit(name)`` is the row's unit."""
+    return [
+        row(name, value, theirs.get(name) if theirs is not None else None, PEER_NAME, unit(name))
+        for name, value in ours.items()
+    ]
+
+
+def write_json(path: str | Path, table: list[dict[str, Any]]) -> None:
+    """The rows as ``benchmarks/run_all.py`` reads them."""
+    Path(path).write_text(json.dumps(table, indent=1) + "\n", encoding="utf-8")
 
 
 def json_path(description: str) -> str | None:
@@ -49,5 +59,4 @@ def report(title: str, table: list[dict[str, Any]], path: str | None) -> None:
         ratio = "n/a" if row["ratio"] is None else f"{row['ratio']:7.2f}"
         print(f"{row['name']:<20} {row['unit']:>8} {row['aiobt']:11.3f} {peer:>11} {ratio:>7}")
     if path:
-        with open(path, "w", encoding="utf-8") as stream:
-            json.dump(table, stream, indent=2)
+        write_json(path, table)

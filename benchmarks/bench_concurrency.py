@@ -31,17 +31,17 @@ from __future__ import annotations
 import argparse
 import asyncio
 import gc
-import json
 import random
 import sys
 import time
 from collections.abc import Awaitable, Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
 from typing import Any, overload
 
 import anyio
+from _rows import row, write_json
 
 import aiobt
 
@@ -80,8 +80,8 @@ class Row:
     def ratio(self) -> float | None:
         return None if not self.peer else self.aiobt / self.peer
 
-    def as_dict(self) -> dict[str, object]:
-        return {**asdict(self), "ratio": self.ratio}
+    def as_dict(self) -> dict[str, Any]:
+        return row(self.name, self.aiobt, self.peer, self.peer_name, self.unit)
 
 
 #: What the halted children sleep: long enough that every one is still waiting when the
@@ -451,11 +451,11 @@ def main(argv: Sequence[str] | None = None) -> list[Row]:
         idle_rows,
     ]
     for group in groups:
-        for row in group():
-            _print(row)
-            rows.append(row)
+        for line in group():
+            _print(line)
+            rows.append(line)
     if args.json is not None:
-        args.json.write_text(json.dumps([row.as_dict() for row in rows], indent=1) + "\n")
+        write_json(args.json, [line.as_dict() for line in rows])
     return rows
 
 

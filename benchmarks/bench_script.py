@@ -29,7 +29,6 @@ a JSON list of ``{"name", "aiobt", "peer", "peer_name", "unit", "ratio"}`` (``pe
 from __future__ import annotations
 
 import argparse
-import json
 import time
 import timeit
 from collections.abc import Callable
@@ -38,6 +37,7 @@ from typing import Any
 from xml.sax.saxutils import quoteattr
 
 import anyio
+from _rows import row, write_json
 
 import aiobt
 from aiobt.script import parse_script
@@ -209,15 +209,7 @@ def bench_btcpp(node: str) -> float | None:
 
 
 def _row(name: str, ours: float, peer: float | None, peer_name: str | None) -> dict[str, Any]:
-    ratio = ours / peer if peer else None
-    return {
-        "name": name,
-        "aiobt": ours,
-        "peer": peer,
-        "peer_name": peer_name if peer is not None else None,
-        "unit": UNIT,
-        "ratio": ratio,
-    }
+    return row(name, ours, peer, peer_name if peer is not None else None, UNIT)
 
 
 def _cell(value: float | None, width: int, digits: int = 1) -> str:
@@ -263,7 +255,7 @@ def main() -> None:
             _row(f"script {name}: {attribute} over the bare script", condition - ours, None, None),
         ]
     if args.json is not None:
-        args.json.write_text(json.dumps(rows, indent=2) + "\n")
+        write_json(args.json, rows)
 
 
 if __name__ == "__main__":

@@ -29,7 +29,6 @@ behaviortreepy), ``NAME/py_trees`` against py_trees where it has the tree, and
 from __future__ import annotations
 
 import argparse
-import json
 import socket
 import tempfile
 import time
@@ -39,6 +38,7 @@ from pathlib import Path
 from typing import Any
 
 import anyio
+from _rows import row, write_json
 
 import aiobt
 from aiobt.loggers import (
@@ -302,14 +302,7 @@ UNIT = "µs/node-tick"
 
 
 def _json_row(name: str, ours: float, peer: float | None, peer_name: str) -> dict[str, Any]:
-    return {
-        "name": name,
-        "aiobt": ours,
-        "peer": peer,
-        "peer_name": peer_name,
-        "unit": UNIT,
-        "ratio": None if peer is None else ours / peer,
-    }
+    return row(name, ours, peer, peer_name, UNIT)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -322,7 +315,7 @@ def main(argv: list[str] | None = None) -> None:
         f"{'tree':<10} {'aiobt':>8} {'py_trees':>8} {'BT.CPP':>8} {'/py_trees':>9} {'/BT.CPP':>7}"
     )
 
-    def row(shape: str, ours: float, pyt: float | None, cpp: float | None) -> None:
+    def table_row(shape: str, ours: float, pyt: float | None, cpp: float | None) -> None:
         rows.append(_json_row(shape, ours, cpp, "BT.CPP"))
         if pyt is not None:
             rows.append(_json_row(f"{shape}/py_trees", ours, pyt, "py_trees"))
@@ -332,7 +325,7 @@ def main(argv: list[str] | None = None) -> None:
         )
 
     for shape, (xml, nodes) in TREES.items():
-        row(
+        table_row(
             shape,
             bench_aiobt(xml, nodes, shape),
             None if "+" in shape else bench_py_trees(shape, nodes),
@@ -341,7 +334,9 @@ def main(argv: list[str] | None = None) -> None:
     ours = bench_observed_aiobt()
     theirs = bench_observed_btcpp()
     for shape in OBSERVED:
-        row(shape, ours[shape], None, theirs[1] if theirs and shape in BTCPP_OBSERVED else None)
+        table_row(
+            shape, ours[shape], None, theirs[1] if theirs and shape in BTCPP_OBSERVED else None
+        )
     print(
         f"observers attached, against a plain wide tree ticked in turn with them "
         f"({ours['wide']:.3f} µs per node-tick):"
@@ -352,7 +347,7 @@ def main(argv: list[str] | None = None) -> None:
     if theirs is not None:
         print(f"{'wide+log':<10} {theirs[1] / theirs[0]:6.2f}x  BT.CPP 4.8.2: FileLogger")
     if args.json is not None:
-        args.json.write_text(json.dumps(rows, indent=1) + "\n", encoding="utf-8")
+        write_json(args.json, rows)
 
 
 if __name__ == "__main__":
