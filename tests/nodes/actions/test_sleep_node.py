@@ -3,50 +3,29 @@
 Timing runs on trio's ``MockClock(autojump_threshold=0)``: virtual time jumps to the next
 deadline as soon as every task is blocked, so durations are exact and the tests are fast.
 On asyncio only lower bounds are checked (the loop may fire up to one clock tick early, see
-``_EARLY``), never upper bounds of real time.
+``tests/timing.py``), never upper bounds of real time.
 """
 
 from __future__ import annotations
 
 import threading
-from typing import Any
 
 import anyio
 import pytest
-import trio.testing
 
 import aiobt
 from aiobt import Blackboard, NodeExecutionError, NodeStatus
 from aiobt.nodes.actions import SleepNode
+from tests.timing import EARLY, anyio_backend, check_duration, virtual_time
+
+__all__ = ("anyio_backend", "virtual_time")  # the fixtures this module uses
 
 RUNNING = NodeStatus.RUNNING
 SUCCESS = NodeStatus.SUCCESS
 IDLE = NodeStatus.IDLE
 
-#: asyncio's loop runs a timer when it is due within its clock resolution (1 ms here).
-_EARLY = 0.002
-
-
 # The anyio marker at collection time lets pytest combine backends with parametrize.
 pytestmark = pytest.mark.anyio
-
-
-@pytest.fixture(
-    params=[
-        pytest.param(("asyncio", {"debug": True}), id="asyncio"),
-        pytest.param("trio-mock", id="trio-mock"),
-    ]
-)
-def anyio_backend(request: pytest.FixtureRequest) -> Any:
-    if request.param == "trio-mock":
-        return ("trio", {"clock": trio.testing.MockClock(autojump_threshold=0)})
-    return request.param
-
-
-@pytest.fixture
-def virtual_time(anyio_backend: Any) -> bool:
-    """True when the test runs on the mock clock, where durations are exact."""
-    return bool(anyio_backend[0] == "trio")
 
 
 def wrap(body: str) -> str:
@@ -56,12 +35,6 @@ def wrap(body: str) -> str:
 def make_tree(body: str, bb: Blackboard | None = None) -> aiobt.Tree:
     tree: aiobt.Tree = aiobt.BehaviorTreeFactory().create_tree_from_text(wrap(body), bb)
     return tree
-
-
-def check_duration(elapsed: float, expected: float, virtual_time: bool) -> None:
-    assert elapsed >= expected - _EARLY
-    if virtual_time:
-        assert elapsed == pytest.approx(expected, abs=1e-6)
 
 
 async def test_sleep_zero_succeeds_in_the_first_tick(virtual_time: bool) -> None:
@@ -82,7 +55,7 @@ async def test_sleep_is_running_until_the_timer_fires(virtual_time: bool) -> Non
         assert await tree.tick_exactly_once() is RUNNING
         await anyio.sleep(0.03)
         assert await tree.tick_exactly_once() is SUCCESS
-        assert anyio.current_time() - start >= 0.05 - _EARLY
+        assert anyio.current_time() - start >= 0.05 - EARLY
         # The node is IDLE again: the next tick starts a new sleep.
         assert await tree.tick_exactly_once() is RUNNING
 

@@ -11,9 +11,9 @@ import aiobt
 from aiobt import Blackboard, NodeStatus
 from aiobt.nodes.decorators import TimeoutNode
 from tests.loop_probe import counted_loop_steps
+from tests.timing import anyio_backend, check_duration, virtual_time
 
 from ._helpers import FAILURE, IDLE, RUNNING, SKIPPED, SUCCESS, Leaves, Recorder, statuses, wrap
-from ._timing import anyio_backend, check_duration, virtual_time
 
 __all__ = ("anyio_backend", "virtual_time")  # the fixtures this module uses
 
