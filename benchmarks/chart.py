@@ -116,7 +116,7 @@ def peer_of(results: dict[str, Any], bench: str, name: str) -> str:
     for run in results["runs"].values():
         for row in run["benches"].get(bench, []):
             if row["name"] == name and row.get("peer_name"):
-                return str(row["peer_name"]).split(" (in the")[0]
+                return str(row["peer_name"])
     return "?"
 
 
@@ -139,7 +139,7 @@ def markdown(results: dict[str, Any], everything: bool = False) -> str:
         parts.append("|---|---|---|" + "---|" * len(versions))
         for name, per_version in rows.items():
             first = next(iter(per_version.values()))
-            peer = str(first.get("peer_name") or "").split(" (in the")[0] or "-"
+            peer = str(first.get("peer_name") or "-")
             cells = []
             for version in versions:
                 row = per_version.get(version)

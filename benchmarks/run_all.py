@@ -6,8 +6,8 @@ found as CI finds them: pyenv's installs, then ``python3.x`` on PATH) this makes
 with ``--json``, and keeps the rows. behaviortreepy has wheels for CPython 3.11 only: on the
 other Pythons the benchmarks report BT.CPP as absent, and this script takes BT.CPP's figure
 from the 3.11 run of the same invocation (BT.CPP is C++; its leaves are Python callbacks run by
-3.11), marking it so. The peers that exist everywhere (py_trees, bare asyncio and trio tasks, a
-hand-written closure) are measured by each Python itself.
+3.11), marking the row with ``peer_from``. The peers that exist everywhere (py_trees, bare
+asyncio and trio tasks, a hand-written closure) are measured by each Python itself.
 
 Writes ``benchmarks/results/latest.json`` (or ``--out``) and prints, per row, aiobt's figure
 and ratio on each Python, then the Python with the lowest geometric mean of aiobt's figures.
@@ -127,7 +127,8 @@ def fill_oracle(runs: dict[str, Any]) -> None:
                 source = reference.get((bench, row["name"]))
                 if row.get("peer") is None and source is not None and row.get("aiobt"):
                     row["peer"] = source["peer"]
-                    row["peer_name"] = f"{source['peer_name']} (in the {ORACLE_PYTHON} run)"
+                    row["peer_name"] = source["peer_name"]
+                    row["peer_from"] = ORACLE_PYTHON  # measured by that Python's run
                     row["ratio"] = row["aiobt"] / source["peer"]
 
 

@@ -10,8 +10,10 @@ the user's CI would.
 
 from __future__ import annotations
 
+import importlib.metadata
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -106,9 +108,6 @@ print(json.dumps(sorted(found)))
 
 def _required_closure(distribution: str) -> set[str]:
     """``distribution`` and what its requirements without extras need, transitively."""
-    import importlib.metadata
-    import re
-
     seen: set[str] = set()
     todo = [distribution]
     while todo:
