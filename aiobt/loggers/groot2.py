@@ -5,9 +5,11 @@ A ZeroMQ REP socket answers Groot2's requests (the tree, the statuses, the black
 hooks and breakpoints, recorded transitions) and a PUB socket announces breakpoints. Both
 are served by one task of the tree's scope, on the event loop itself: the sockets are
 non-blocking and their file descriptor is awaited with ``anyio.wait_readable``, so it runs
-on asyncio and trio alike, needs no thread, and reads the tree between ticks, never beside
-one. A breakpoint pauses the tick in the tree's runner (``aiobt/_runner.py``): the event
-loop, other tasks, timers and this publisher go on meanwhile.
+on asyncio and trio alike, needs no thread, and never reads the tree while a tick is running:
+it answers between ticks, or while a tick is suspended in the tree's runner
+(``aiobt/_runner.py``), as it is at a breakpoint or while it waits for a coroutine action's
+first step. There Groot2 sees the statuses the tick has set so far, as it may in BT.CPP,
+whose publisher answers from its own thread.
 
 Requires the ``groot`` extra: ``pip install aiobt[groot]`` (pyzmq, msgpack).
 """

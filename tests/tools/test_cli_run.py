@@ -122,6 +122,12 @@ def gated(
             url = match[1] if match else None
             time.sleep(0.05)
         assert url is not None, log.read_text()
+        # The viewer listens before the tree's first tick: wait (bounded) until the Script ran.
+        with httpx.Client(base_url=url, timeout=10) as client:
+            for _ in range(200):
+                if client.get("api/trees/0/blackboard").json()[0]["entries"] == {"answer": 42}:
+                    break
+                time.sleep(0.05)
         yield process, gate, url
     finally:
         gate.touch()

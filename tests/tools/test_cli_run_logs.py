@@ -7,6 +7,7 @@ import socket
 import struct
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -19,6 +20,10 @@ from tests.ports import free_port_pair
 
 from .conftest import DATA, NODES, TIMEOUT, run_aiobt
 from .test_cli_run import GATED
+
+#: How often (and how far apart, in seconds) a test asks for a state the run reaches soon.
+POLLS = 200
+POLL_INTERVAL = 0.05
 
 #: (path, new status) of every change of run.xml's Main: Sub's Parallel waits for a, then b;
 #: a SubTree resets its child as it ends, a Sequence its children before it ends.
@@ -127,10 +132,21 @@ def test_run_groot_answers_while_the_tree_runs(tmp_path: Path) -> None:
         fulltree = _ask(req, b"T", 1)
         assert '<WaitFile name="gate"' in fulltree[1].decode()
         assert 'ID="Gated"' in fulltree[1].decode()
-        # The STATUS buffer: uid (uint16) and status byte per node; the gate is RUNNING.
-        status = _ask(req, b"S", 2)[1]
-        by_uid = dict(struct.iter_unpack("<HB", status))
-        assert by_uid == {1: 1, 2: 2, 3: 1}
+        # The STATUS buffer: uid (uint16) and status byte per node. The server answers from
+        # the start, and while the first tick waits for the gate's first step, so it is asked
+        # again (a bounded number of times) until the gate is RUNNING.
+        seen = []
+        for unique_id in range(2, 2 + POLLS):
+            status = _ask(req, b"S", unique_id)[1]
+            seen.append(dict(struct.iter_unpack("<HB", status)))
+            if seen[-1][3] == 1:
+                break
+            time.sleep(POLL_INTERVAL)
+        assert seen[-1] == {1: 1, 2: 2, 3: 1}, seen
+        # Before that, only what the tick had done so far: nothing yet, or the Script done.
+        assert all(
+            s in ({1: 0, 2: 0, 3: 0}, {1: 1, 2: 0, 3: 0}, {1: 1, 2: 2, 3: 0}) for s in seen[:-1]
+        )
     finally:
         req.close(linger=0)
         gate.touch()
