@@ -11,6 +11,7 @@ from __future__ import annotations
 from .blackboard import Blackboard as Blackboard
 from .blackboard import Entry as Entry
 from .convert import register_converter as register_converter
+from .errors import ActionCancelledError as ActionCancelledError
 from .errors import BehaviorTreeError as BehaviorTreeError
 from .errors import BlackboardError as BlackboardError
 from .errors import ExecutionError as ExecutionError
@@ -57,6 +58,7 @@ from .xml.writer import write_tree_to_xml as write_tree_to_xml
 __version__ = "0.1.0"
 
 __all__ = (
+    "ActionCancelledError",
     "ActionNodeBase",
     "BatchLogger",
     "BehaviorTreeError",

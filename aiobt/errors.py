@@ -21,6 +21,7 @@ happened while ticking::
         │                             with the node, attribute, file, line and a caret once located
         ├── BlackboardError           (also a KeyError) missing or empty entry, type lock violated
         ├── HaltTimeoutError          a halted task did not finish within the tree's halt timeout
+        ├── ActionCancelledError      an action's task was cancelled, and not by the tree
         └── TreeStateError            lifecycle misuse: ticking outside ``async with tree``
 
     LoadWarning (a UserWarning)       accepted, but probably not what was meant: file and line
@@ -29,6 +30,7 @@ happened while ticking::
 from __future__ import annotations
 
 __all__ = (
+    "ActionCancelledError",
     "BehaviorTreeError",
     "BlackboardError",
     "ExecutionError",
@@ -336,6 +338,13 @@ class BlackboardError(ExecutionError, KeyError):
 
 class HaltTimeoutError(ExecutionError):
     """A halted action's task did not finish its cleanup within the tree's halt timeout."""
+
+
+class ActionCancelledError(ExecutionError):
+    """A coroutine action's task was cancelled by something other than the tree (asyncio's
+    ``task.cancel()`` on it, a ``CancelledError`` it raised or let through from a future
+    cancelled elsewhere) while the tree itself was not: the action has no result, so its
+    node cannot finish, and the tree raises this instead of waiting for ever."""
 
 
 class TreeStateError(ExecutionError):

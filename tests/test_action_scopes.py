@@ -167,3 +167,112 @@ async def test_a_value_returned_after_catching_the_halt_is_dropped() -> None:
         return True
 
     assert await halted(returns, events) == ["returns False"]
+
+
+#: What the tree raises for an action whose task was cancelled by something else than it.
+CANCELLED_ELSEWHERE = (
+    "Exception in node 'Act::3' [Act]: the action's task was cancelled, and not by the tree "
+    "(task.cancel() on it, or a CancelledError it raised or let through from a future "
+    "cancelled elsewhere): it has no result (an action that gives up returns False)"
+)
+
+
+async def _run_beside_a_sleeper(action: Action) -> tuple[BaseException, dict[str, object]]:
+    """``action`` as ``Act`` in a Parallel beside a long coroutine action: what
+    ``tree.run()`` raised (within a bound: a hang fails the test), and the blackboard."""
+    factory = aiobt.BehaviorTreeFactory()
+    factory.register_simple_action("Act", action)
+
+    async def sleeper(node: Any) -> bool:
+        await anyio.sleep(60)
+        return True
+
+    factory.register_simple_action("Sleeper", sleeper)
+    tree = factory.create_tree_from_text(
+        wrap_main('<Parallel><Sleeper _onHalted="sleeper_halted := true"/><Act/></Parallel>')
+    )
+    with anyio.fail_after(30), pytest.raises(aiobt.NodeExecutionError) as raised:
+        await tree.run()
+    assert tree.root_node.status is NodeStatus.IDLE
+    return raised.value, tree.root_blackboard().snapshot()
+
+
+def _native_only(backend: Any) -> None:
+    if backend[0] != "asyncio":
+        pytest.skip("asyncio's native cancellation: trio cancels only through scopes")
+
+
+async def test_an_action_cancelling_its_own_task_is_an_error_not_a_hang(
+    anyio_backend: Any,
+) -> None:
+    """``task.cancel()`` on an action's task, by the action itself: the node has no result,
+    so the tree raises (with the node's path) and halts the rest, instead of waiting on a
+    RUNNING node for ever."""
+    _native_only(anyio_backend)
+    import asyncio
+
+    async def cancels_itself(node: Any) -> bool:
+        await anyio.sleep(0.01)
+        task = asyncio.current_task()
+        assert task is not None
+        task.cancel()
+        await anyio.sleep(1)
+        return True
+
+    error, board = await _run_beside_a_sleeper(cancels_itself)
+    assert str(error) == CANCELLED_ELSEWHERE
+    assert isinstance(error.__cause__, aiobt.ActionCancelledError)
+    assert board == {"sleeper_halted": True}
+
+
+async def test_a_cancelled_future_let_through_is_an_error(anyio_backend: Any) -> None:
+    """An action awaiting a future that another task cancels gets ``CancelledError`` and
+    lets it through: the same error, raised as soon as the task ended."""
+    _native_only(anyio_backend)
+    import asyncio
+
+    async def awaits_a_future(node: Any) -> bool:
+        future = asyncio.get_running_loop().create_future()
+        asyncio.get_running_loop().call_later(0.01, future.cancel)
+        await future
+        return True
+
+    error, board = await _run_beside_a_sleeper(awaits_a_future)
+    assert str(error) == CANCELLED_ELSEWHERE
+    assert board == {"sleeper_halted": True}
+
+
+async def test_a_cancellation_raised_in_the_first_step_is_an_error(anyio_backend: Any) -> None:
+    """Raised before the action ever suspends: the tick that started it raises."""
+    _native_only(anyio_backend)
+    import asyncio
+
+    async def raises_at_once(node: Any) -> bool:
+        raise asyncio.CancelledError
+
+    error, board = await _run_beside_a_sleeper(raises_at_once)
+    assert str(error) == CANCELLED_ELSEWHERE
+    assert board == {"sleeper_halted": True}
+
+
+async def test_the_callers_cancellation_is_still_a_cancellation(anyio_backend: Any) -> None:
+    """The actions cancelled with the tree (the caller's scope) are not that error: the
+    tree halts everything and the caller's scope catches its cancellation, on trio too,
+    where the actions' tasks see the caller's cancellation themselves."""
+    events: list[str] = []
+
+    async def sleeps(node: Any) -> bool:
+        try:
+            await anyio.sleep(60)
+        finally:
+            events.append("cleaned up")
+        return True
+
+    factory = aiobt.BehaviorTreeFactory()
+    factory.register_simple_action("Act", sleeps)
+    tree = factory.create_tree_from_text(wrap_main("<Parallel><Act/><Act/></Parallel>"))
+    with anyio.move_on_after(1) as scope:
+        await tree.run()
+    assert scope.cancelled_caught
+    assert events == ["cleaned up", "cleaned up"]
+    assert tree.root_node.status is NodeStatus.IDLE

@@ -8,12 +8,15 @@ from __future__ import annotations
 
 __all__ = ("CoroActionNode", "StatefulActionNode")
 
+import math
 from collections.abc import Callable, Coroutine
 from typing import Any, ClassVar
 
+import anyio
+
 from .._tasks import ActionRun
 from .._tasks._base import task_name
-from ..errors import LogicError
+from ..errors import ActionCancelledError, LogicError
 from ..status import NodeStatus
 from .leaf import ActionNodeBase, to_status
 from .tree_node import NodeConfig
@@ -133,13 +136,16 @@ class CoroActionNode(ActionNodeBase):
             except BaseException:
                 self._run = None
                 raise
-            if not run.done or run.interrupted:
-                self._quiet = self._may_be_quiet() and not run.interrupted
+            if not run.done:
+                self._quiet = self._may_be_quiet()
                 return RUNNING
-        elif not run.done or run.interrupted:
-            # An interrupted run was cancelled from outside: the tree is being cancelled and
-            # sees it at its next checkpoint; until then the node has no result.
-            self._quiet = self._may_be_quiet() and not run.interrupted
+        elif not run.done:
+            self._quiet = self._may_be_quiet()
+            return RUNNING
+        if run.interrupted and _interrupted_by_the_tree_cancellation():
+            # The tree's own task is being cancelled too (its caller's scope, the tree's
+            # scope): it sees that at its next checkpoint; until then the node has no result.
+            self._quiet = False
             return RUNNING
         self._run = None
         self._quiet = False
@@ -147,6 +153,12 @@ class CoroActionNode(ActionNodeBase):
             raise run.fatal
         if run.error is not None:
             raise run.error
+        if run.interrupted:
+            raise ActionCancelledError(
+                "the action's task was cancelled, and not by the tree (task.cancel() on it, "
+                "or a CancelledError it raised or let through from a future cancelled "
+                "elsewhere): it has no result (an action that gives up returns False)"
+            )
         return self._result(run.value)
 
     def _result(self, value: object) -> NodeStatus:
@@ -177,3 +189,9 @@ class CoroActionNode(ActionNodeBase):
             if not run.done and context is not None:
                 context.halt_action(run)
         self.reset_status()
+
+
+def _interrupted_by_the_tree_cancellation() -> bool:
+    """Whether the task ticking the tree is cancelled (its effective deadline has passed):
+    then an action cancelled from outside was cancelled with it, not on its own."""
+    return anyio.current_effective_deadline() == -math.inf
