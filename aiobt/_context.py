@@ -249,7 +249,10 @@ class TreeContext:
 
     def call_later(self, delay: float, callback: Callable[[], None]) -> TimerHandle:
         """Run ``callback`` (sync, in the timer task, never inside a tick) after ``delay`` s."""
-        handle, earliest = self.timers.push(self.now() + max(delay, 0.0), callback)
+        # now(), inlined: arming 10,000 Sleeps in one tick is 10,000 of these.
+        loop = self.loop
+        now = loop.time() if loop is not None else anyio.current_time()
+        handle, earliest = self.timers.push(now + delay if delay > 0.0 else now, callback)
         if not self._timers_served:
             self.spawn(self._serve_timers)
             self._timers_served = True

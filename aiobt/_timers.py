@@ -9,15 +9,21 @@ from __future__ import annotations
 
 __all__ = ("TimerHandle", "TimerHeap")
 
+import bisect
 import heapq
 import itertools
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Iterable
 from typing import Final
 
 #: A heap with more cancelled entries than this, and more cancelled than live ones, is
 #: rebuilt without them: a long Timeout around fast children, run 50,000 times, must not
 #: leave 50,000 dead entries behind until their far deadline.
 _COMPACT_AT: Final = 64
+#: ``pop_due()`` pops this many due timers one by one; when more are due at once (10,000
+#: Sleeps ending together), it takes the rest by sorting the heap: popping 10,000 entries
+#: one by one costs ten times as much.
+_POPS_BEFORE_SORTING: Final = 32
 
 
 class TimerHandle:
@@ -82,8 +88,33 @@ class TimerHeap:
         """Remove and return the callbacks of every live timer due at ``now``, in order."""
         entries = self._entries
         due: list[Callable[[], None]] = []
+        popped = 0
         while entries and entries[0][0] <= now:
-            handle = heapq.heappop(entries)[2]
+            if popped == _POPS_BEFORE_SORTING:
+                self._take(self._sorted_due(now), due)
+                break
+            popped += 1
+            self._take((heapq.heappop(entries),), due)
+        return due
+
+    def _sorted_due(self, now: float) -> list[tuple[float, int, TimerHandle]]:
+        """Sort the heap (a sorted list is a heap too) and cut off the entries due at
+        ``now``. When timers were armed in deadline order, the usual case, the list is
+        sorted already and timsort only checks that, in linear time."""
+        entries = self._entries
+        entries.sort()
+        # (now, inf) sorts after every entry due at now: (deadline, sequence, handle)
+        # tuples never get to compare their handles with it.
+        end = bisect.bisect_right(entries, (now, math.inf))
+        due = entries[:end]
+        del entries[:end]
+        return due
+
+    def _take(
+        self, entries: Iterable[tuple[float, int, TimerHandle]], due: list[Callable[[], None]]
+    ) -> None:
+        for entry in entries:
+            handle = entry[2]
             callback = handle.callback
             if callback is None:
                 self._cancelled -= 1
@@ -91,7 +122,6 @@ class TimerHeap:
                 handle.callback = None
                 handle._heap = None
                 due.append(callback)
-        return due
 
     def clear(self) -> None:
         for entry in self._entries:

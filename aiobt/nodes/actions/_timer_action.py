@@ -37,7 +37,8 @@ class TimerActionNode(StatefulActionNode):
             raise TreeStateError(
                 f"{self.registration_id} node '{self.full_path}' is not part of a tree"
             )
-        self._cancel_timer()
+        if self._timer is not None:
+            self._cancel_timer()
         self._fired = False
         self._timer = context.call_later(seconds, self._timer_callback)
         self._quiet = self._may_be_quiet()
