@@ -235,7 +235,7 @@ class BehaviorTreeFactory:
         ``False`` for FAILURE). An ``async def`` is a coroutine action: the node is RUNNING
         while its task is pending.
         """
-        if inspect.iscoroutinefunction(function):
+        if _is_async(registration_id, function):
 
             def build_coroutine(name: str, config: NodeConfig) -> TreeNode:
                 return CoroActionNode(name, config, function)
@@ -255,7 +255,7 @@ class BehaviorTreeFactory:
         ports: Iterable[PortInfo] = (),
     ) -> None:
         """Register ``def fn(node)`` (or ``async def``) as a condition."""
-        if inspect.iscoroutinefunction(function):
+        if _is_async(registration_id, function):
 
             def build_coroutine(name: str, config: NodeConfig) -> TreeNode:
                 return CoroActionNode(name, config, function)
@@ -578,3 +578,17 @@ class BehaviorTreeFactory:
             "[main_tree_to_execute] was not specified correctly: name the tree to create, "
             f"one of {sorted(self._trees)}"
         )
+
+
+def _is_async(registration_id: str, function: Callable[[Any], Any]) -> bool:
+    """Whether ``function`` is a coroutine function: an ``async def`` (a partial or bound
+    method of one too) or an object whose ``__call__`` is one. An async generator function
+    is refused: it yields values, and an action returns one."""
+    # The class's __call__, not callable(): what matters is whether calling it is async.
+    call = getattr(type(function), "__call__", None)  # noqa: B004
+    if inspect.isasyncgenfunction(function) or inspect.isasyncgenfunction(call):
+        raise RegistrationError(
+            f"{registration_id}: {function!r} is an async generator function (it yields): "
+            "an action or condition is a def or an async def that returns its result"
+        )
+    return inspect.iscoroutinefunction(function) or inspect.iscoroutinefunction(call)

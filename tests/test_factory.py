@@ -310,6 +310,73 @@ class TestSimpleActions:
         tree = factory.create_tree_from_text(wrap("<Remote/>"))
         assert await tree.run() is FAILURE
 
+    async def test_an_object_with_an_async_call_is_a_coroutine_action(self) -> None:
+        """Registered by what calling it does: an instance whose ``__call__`` is an
+        ``async def`` is awaited, as a ``functools.partial`` of one is."""
+        import functools
+
+        class Drive:
+            def __init__(self) -> None:
+                self.calls = 0
+
+            async def __call__(self, node: Any) -> bool:
+                await anyio.lowlevel.checkpoint()
+                self.calls += 1
+                return True
+
+        async def reach(node: Any, target: str) -> bool:
+            await anyio.lowlevel.checkpoint()
+            return target == "dock"
+
+        drive = Drive()
+        factory = aiobt.BehaviorTreeFactory()
+        factory.register_simple_action("Drive", drive)
+        factory.register_simple_condition("Reach", functools.partial(reach, target="dock"))
+        tree = factory.create_tree_from_text(wrap("<Sequence><Drive/><Reach/></Sequence>"))
+        assert [type(node).__name__ for node in tree.iter_nodes()][1:] == [
+            "CoroActionNode",
+            "CoroActionNode",
+        ]
+        assert await tree.run() is SUCCESS
+        assert drive.calls == 1
+
+    def test_an_async_generator_function_is_refused(self) -> None:
+        async def yields(node: Any) -> Any:
+            yield True
+
+        factory = aiobt.BehaviorTreeFactory()
+        with pytest.raises(aiobt.RegistrationError) as raised:
+            factory.register_simple_action("Yields", yields)
+        assert str(raised.value) == (
+            f"Yields: {yields!r} is an async generator function (it yields): an action or "
+            "condition is a def or an async def that returns its result"
+        )
+
+    async def test_a_plain_function_returning_a_coroutine_is_an_error_naming_it(
+        self, recwarn: pytest.WarningsRecorder
+    ) -> None:
+        """A ``def`` (a lambda, a decorator's wrapper) that returns a coroutine: the error
+        says what to register instead, and the coroutine is closed, without asyncio's
+        "never awaited" warning on top."""
+
+        async def work() -> bool:
+            return True
+
+        factory = aiobt.BehaviorTreeFactory()
+        factory.register_simple_action("Work", lambda node: work())
+        tree = factory.create_tree_from_text(wrap("<Sequence><Work/></Sequence>"))
+        with pytest.raises(aiobt.NodeExecutionError) as raised:
+            await run(tree)
+        assert str(raised.value) == (
+            "Exception in node 'Work::2' [Work]: node 'Work::2' returned an awaitable "
+            "(coroutine) from a plain function: register an async def (or an object whose "
+            "__call__ is one) to have it awaited as a coroutine action"
+        )
+        import gc
+
+        gc.collect()
+        assert not [w for w in recwarn.list if "never awaited" in str(w.message)]
+
     async def test_sync_action_returning_running_is_an_error(self) -> None:
         factory = aiobt.BehaviorTreeFactory()
         factory.register_simple_action("Bad", lambda node: RUNNING)

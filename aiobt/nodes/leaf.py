@@ -13,6 +13,7 @@ __all__ = (
     "to_status",
 )
 
+import inspect
 from collections.abc import Callable
 from typing import Any, ClassVar
 
@@ -34,6 +35,15 @@ def to_status(value: object, node: TreeNode) -> NodeStatus:
         return SUCCESS
     if value is False:
         return FAILURE
+    if inspect.isawaitable(value):
+        close = getattr(value, "close", None)
+        if close is not None:
+            close()  # never awaited, on purpose: no "was never awaited" warning on top
+        raise TypeError(
+            f"node '{node.full_path}' returned an awaitable ({type(value).__name__}) from a "
+            "plain function: register an async def (or an object whose __call__ is one) to "
+            "have it awaited as a coroutine action"
+        )
     raise TypeError(
         f"node '{node.full_path}' returned {value!r}: expected a NodeStatus, True/None "
         "(SUCCESS) or False (FAILURE)"
