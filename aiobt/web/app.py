@@ -11,7 +11,7 @@ import json
 from collections.abc import AsyncIterator, Sequence
 from importlib import resources
 from pathlib import Path
-from typing import TYPE_CHECKING, Final
+from typing import TYPE_CHECKING, Any, Final
 
 import anyio
 from starlette.applications import Starlette
@@ -254,8 +254,7 @@ class Viewer:
         debugger = self._debugger(request)
         if isinstance(debugger, JSONResponse):
             return debugger
-        _, nodes, paused = debugger.state()
-        return JSONResponse({"breakpoints": nodes, "paused": paused})
+        return JSONResponse(_breakpoint_json(debugger))
 
     async def _breakpoint(self, request: Request) -> Response:
         """PUT sets a breakpoint on the node, DELETE removes it."""
@@ -269,8 +268,7 @@ class Viewer:
             debugger.set(node)
         else:
             debugger.clear(node)
-        _, nodes, paused = debugger.state()
-        return JSONResponse({"breakpoints": nodes, "paused": paused})
+        return JSONResponse(_breakpoint_json(debugger))
 
     async def _continue(self, request: Request) -> Response:
         debugger = self._debugger(request)
@@ -312,10 +310,9 @@ class Viewer:
                     continue
                 debugger = self._breakpoints.get(id(feed))
                 if debugger is not None and debugger.version != pauses[index]:
-                    pauses[index], nodes_set, paused = debugger.state()
-                    yield _event(
-                        "breakpoints", {"tree": index, "breakpoints": nodes_set, "paused": paused}
-                    )
+                    told = _breakpoint_json(debugger)
+                    pauses[index] = told["version"]
+                    yield _event("breakpoints", {"tree": index, **told})
                 changes = feed.changes(seqs[index])
                 full = changes is None
                 seq, nodes = feed.state() if changes is None else changes
@@ -337,6 +334,14 @@ class Viewer:
                 since_beat = now
                 yield ": keep-alive\n\n"
             await anyio.sleep(POLL_INTERVAL)
+
+
+def _breakpoint_json(debugger: Breakpoints) -> dict[str, Any]:
+    """What replies and the stream say of a tree's breakpoints. ``version`` grows with every
+    change: a page shows the newest state it was given, whichever came first (a reply to
+    its own request, or the stream)."""
+    version, nodes, paused = debugger.state()
+    return {"breakpoints": nodes, "paused": paused, "version": version}
 
 
 def _html(text: str) -> str:

@@ -90,6 +90,8 @@ class Breakpoints:
             self._set.discard(index)
             self.version += 1
             pause = self._pause if self._pause and self._pause.node == index else None
+            if pause is not None:
+                self._end(pause)
         self._nodes[index].set_pre_tick_function(None)
         if pause is not None:
             pause.release()
@@ -98,10 +100,21 @@ class Breakpoints:
         """Let the paused tick go on; False when no tick is paused."""
         with self._lock:
             pause = self._pause
+            if pause is not None:
+                self._end(pause)
         if pause is None:
             return False
         pause.release()
         return True
+
+    def _end(self, pause: _Pause) -> None:
+        """With the lock held: ``pause`` is over from now on, for ``state()`` too, though the
+        tick it releases only goes on at its next turn in the loop (a page would otherwise
+        be told the tick is still paused, by a reply that may come after the stream's
+        news that it is not)."""
+        if self._pause is pause:
+            self._pause = None
+            self.version += 1
 
     def close(self) -> None:
         """Remove every breakpoint and let a paused tick go on (the viewer is closing)."""
@@ -124,5 +137,4 @@ class Breakpoints:
             runner.wait(pause.released.wait())
         finally:
             with self._lock:
-                self._pause = None
-                self.version += 1
+                self._end(pause)

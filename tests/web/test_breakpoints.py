@@ -63,7 +63,7 @@ def test_pause_before_the_node_then_continue() -> None:
     ):
         assert client.get("api/trees").json()["breakpoints"] is True
         put = client.put(f"api/trees/0/breakpoints/{ARRIVE}")
-        assert put.json() == {"breakpoints": [ARRIVE], "paused": None}
+        assert put.json() == {"breakpoints": [ARRIVE], "paused": None, "version": 1}
         missing = client.put("api/trees/0/breakpoints/9")
         assert (missing.status_code, missing.json()) == (
             404,
@@ -83,16 +83,41 @@ def test_pause_before_the_node_then_continue() -> None:
             # Paused before the tick: "arrive" is not ticked yet, the root still RUNNING,
             # and the server (same event loop) answers.
             state = client.get("api/trees/0/breakpoints").json()
-            assert state == {"breakpoints": [ARRIVE], "paused": ARRIVE}
+            assert state == {"breakpoints": [ARRIVE], "paused": ARRIVE, "version": 2}
             assert list(tree.iter_nodes())[ARRIVE].status is NodeStatus.IDLE
             assert tree.root_node.status is NodeStatus.RUNNING
             assert client.post("api/trees/0/continue").json() == {"ok": True}
             assert next(pauses) is None
         assert result() is NodeStatus.SUCCESS
         cleared = client.delete(f"api/trees/0/breakpoints/{ARRIVE}")
-        assert cleared.json() == {"breakpoints": [], "paused": None}
+        assert cleared.json() == {"breakpoints": [], "paused": None, "version": 4}
         # No breakpoint left: a second run does not pause.
         assert served.run(tree)() is NodeStatus.SUCCESS
+
+
+def test_removing_the_breakpoint_a_tick_waits_at_ends_the_pause_in_its_reply() -> None:
+    """The reply to DELETE already says "not paused", though the released tick only goes on
+    at its next turn in the loop: a page shows the newest state it is given (``version``),
+    and a reply saying "paused" that came after the stream's "not paused" left the page
+    showing a pause for ever."""
+    gates = Gates()
+    tree = gates.factory().create_tree_from_text(MAIN)
+    with (
+        serve(web.viewer(tree, breakpoints=True), gates) as served,
+        httpx.Client(base_url=served.url, timeout=WAIT) as client,
+    ):
+        client.put(f"api/trees/0/breakpoints/{ARRIVE}")
+        result = served.run(tree)
+        with client.stream("GET", "api/events") as response:
+            pauses = _pauses(response)
+            assert next(pauses) is None
+            served.gates.open("drive")
+            assert next(pauses) == ARRIVE
+            cleared = client.delete(f"api/trees/0/breakpoints/{ARRIVE}")
+            assert cleared.json() == {"breakpoints": [], "paused": None, "version": 4}
+            assert next(pauses) is None
+        assert result() is NodeStatus.SUCCESS
+        assert client.get("api/trees/0/breakpoints").json()["version"] == 4
 
 
 def test_closing_the_viewer_lets_a_paused_tree_go_on() -> None:

@@ -59,6 +59,7 @@
       this.replay = data.replay || null;
       this.bps = new Set(); // nodes with a breakpoint
       this.pausedAt = null; // the node a tick waits before, or null
+      this.bpVersion = -1; // the version of the breakpoint state shown
       if (this.replay) bar.append(this.replayBar());
       else if (breakpoints) bar.append(this.debugBar());
       const panes = el("div", "panes");
@@ -228,6 +229,9 @@
     }
 
     showBreakpoints(data) {
+      // A reply and the stream can arrive in either order: the newest state wins.
+      if (data.version < this.bpVersion) return;
+      this.bpVersion = data.version;
       this.bps = new Set(data.breakpoints);
       this.pausedAt = data.paused;
       for (const [i, row] of this.rows) {
