@@ -14,6 +14,7 @@ import asyncio
 import functools
 import math
 import time
+import weakref
 from collections.abc import Callable, Coroutine, Mapping
 from typing import Any, Protocol, TypeVar
 
@@ -83,8 +84,6 @@ class TreeContext:
         #: Ticks and halts run in this runner when the tree has coroutine actions, so that a
         #: halt inside a tick can wait for a cleanup before the tick goes on.
         self.runner = SyncRunner()
-        self.runner.on_suspend = self._suspend
-        self.runner.on_resume = self._resume
         self.uses_runner = False
         #: A wake-up as BT.CPP has it (a task ended, a timer fired, a node asked): kept until
         #: a tick loop has served it, so tick_once() ticks again after a tick that returned
@@ -95,9 +94,9 @@ class TreeContext:
         self.outside_write = False
         #: True from the start of a tick to its end (suspended or not).
         self.ticking = False
-        #: True while a tick or halt waits for the event loop (a cleanup, a first step):
-        #: wake-ups of nodes are queued in ``late_wakes`` so the tree never changes under it.
-        self.suspended = False
+        #: While a tick or halt waits for the event loop (a cleanup, a first step: the
+        #: runner is ``suspended``), wake-ups of nodes are queued here so the tree never
+        #: changes under it.
         self.late_wakes: list[_Wakeable] = []
         self._wake_event: anyio.Event | None = None
         self._halt_depth = 0
@@ -207,12 +206,6 @@ class TreeContext:
         self.wake_flag = self.outside_write = False
         return woken
 
-    def _suspend(self) -> None:
-        self.suspended = True
-
-    def _resume(self) -> None:
-        self.suspended = False
-
     # -- tasks and timers ---------------------------------------------------------------------
     def _require_scope(self) -> anyio.abc.TaskGroup:
         group = self.task_group
@@ -251,37 +244,37 @@ class TreeContext:
         """Run ``callback`` (sync, in the timer task, never inside a tick) after ``delay`` s."""
         handle, earliest = self.timers.push(self.now() + max(delay, 0.0), callback)
         if not self._timers_served:
-            self.spawn(self._serve_timers)
+            self.spawn(_serve_timers, weakref.ref(self))
             self._timers_served = True
         elif earliest and self._timers_changed is not None:
             self._timers_changed.set()
         return handle
 
-    async def _serve_timers(self) -> None:
-        timers = self.timers
-        try:
-            while True:
-                changed = self._timers_changed = anyio.Event()
-                deadline = timers.next_deadline()
-                if deadline is None:
-                    await changed.wait()
-                    continue
-                with anyio.move_on_at(deadline):
-                    await changed.wait()
-                due = timers.pop_due(self.now())
-                if not due:
-                    continue
-                if not self.uses_runner:
-                    self._fire(due)  # nothing in such a tree ever waits
-                elif self.runner.running:
-                    # A tick or halt is in progress (waiting for a cleanup): it fires these
-                    # when it is over, so that nothing changes the tree under it.
-                    self._late_timers.extend(due)
-                else:
-                    await self.run_exclusive(functools.partial(self._fire, due))
-        finally:
-            self._timers_served = False
-            self._timers_changed = None
+    def _next_timer_wait(self) -> tuple[anyio.Event, float | None]:
+        """For the timer task: the event a change of the heap sets, and the deadline to wait
+        for (None: none is armed)."""
+        changed = self._timers_changed = anyio.Event()
+        return changed, self.timers.next_deadline()
+
+    def _fire_due(self) -> Coroutine[Any, Any, None] | None:
+        """For the timer task: fire the timers that are due, or keep them for the tick or
+        halt in progress; what to await when they must run in the runner."""
+        due = self.timers.pop_due(self.now())
+        if not due:
+            return None
+        if not self.uses_runner:
+            self._fire(due)  # nothing in such a tree ever waits
+        elif self.runner.running:
+            # A tick or halt is in progress (waiting for a cleanup): it fires these when it
+            # is over, so that nothing changes the tree under it.
+            self._late_timers.extend(due)
+        else:
+            return self.run_exclusive(functools.partial(self._fire, due))
+        return None
+
+    def _timers_stopped(self) -> None:
+        self._timers_served = False
+        self._timers_changed = None
 
     def _fire(self, callbacks: list[Callable[[], None]]) -> None:
         for callback in callbacks:
@@ -309,7 +302,7 @@ class TreeContext:
                     with anyio.CancelScope(shield=True):
                         await runner.run(functools.partial(self._fire, due))
             finally:
-                self.suspended = False
+                runner.suspended = False
                 if self.late_wakes:
                     self.apply_late_wakes()
                 idle = self._idle
@@ -453,6 +446,42 @@ class TreeContext:
                     first = exc
         if first is not None:
             raise first
+
+
+async def _serve_timers(tree: weakref.ref[TreeContext]) -> None:
+    """The timer task of a tree's scope: wait for the earliest deadline (or a change of the
+    heap), fire what is due, again.
+
+    It holds the tree's context weakly while it waits: it is cancelled there when the scope
+    closes, and anyio keeps such a cancellation in a reference cycle (on asyncio) that holds
+    the frames it went through; a strong reference in this frame would then keep the tree
+    for the garbage collector.
+    """
+    try:
+        while True:
+            context = tree()
+            if context is None:
+                return
+            changed, deadline = context._next_timer_wait()
+            del context
+            if deadline is None:
+                await changed.wait()
+                continue
+            with anyio.move_on_at(deadline):
+                await changed.wait()
+            context = tree()
+            if context is None:
+                return
+            exclusive = context._fire_due()
+            del context
+            if exclusive is not None:
+                await exclusive
+                del exclusive
+    finally:
+        context = tree()
+        if context is not None:
+            context._timers_stopped()
+        del context
 
 
 def wrap_error(node: NamedNode, exc: Exception) -> Exception:

@@ -17,6 +17,8 @@ from __future__ import annotations
 __all__ = ("SyncRunner",)
 
 import contextvars
+import functools
+import weakref
 from collections.abc import Awaitable, Callable
 from typing import Any, TypeVar
 
@@ -40,17 +42,23 @@ class _Done:
 class SyncRunner:
     """Runs one synchronous function at a time in a worker greenlet; see the module doc."""
 
-    __slots__ = ("_driver", "_worker", "on_resume", "on_suspend")
+    __slots__ = ("__weakref__", "_driver", "_function", "_worker", "suspended")
 
     def __init__(self) -> None:
+        #: Invariant: its frames hold no strong reference to the runner (``_serve``): the
+        #: runner holds it, and a dropped tree must be freed by reference counting.
         self._worker: greenlet | None = None
         #: The greenlet of the coroutine awaiting ``run()``: where ``wait()`` switches to.
         #: Set on every switch into the worker, since an event loop may resume the driving
         #: coroutine from another greenlet than the one that started it.
         self._driver: greenlet | None = None
-        #: Called around each wait, in the worker: the tree marks itself suspended there.
-        self.on_suspend: Callable[[], None] | None = None
-        self.on_resume: Callable[[], None] | None = None
+        #: The function the worker is to run next: handed over here rather than as an
+        #: argument of the switch (greenlet keeps the first switch's arguments for the
+        #: worker's whole life).
+        self._function: Callable[[], object] | None = None
+        #: True while the function run waits in ``wait()``: the tree must not change under
+        #: it (wake-ups are queued, see ``TreeNode._wake``).
+        self.suspended = False
 
     @property
     def running(self) -> bool:
@@ -71,13 +79,14 @@ class SyncRunner:
             )
         worker = self._worker
         if worker is None or worker.dead:
-            worker = self._worker = greenlet(self._serve)
+            worker = self._worker = greenlet(functools.partial(_serve, weakref.ref(self)))
         # The worker runs in a copy of the caller's context: its context variables are seen
         # by the tick and by the tasks the tick starts.
         worker.gr_context = contextvars.copy_context()
         self._driver = getcurrent()
+        self._function = function
         try:
-            message: Any = worker.switch(function)
+            message: Any = worker.switch()
             while type(message) is not _Done:
                 try:
                     value = await message
@@ -89,11 +98,13 @@ class SyncRunner:
                     message = worker.switch(value)
         finally:
             self._driver = None
-        if message.error is not None:
-            error = message.error
-            message.error = None  # no reference cycle through the traceback
-            raise error
+        # The worker's frame keeps ``message`` while it waits for the next run: emptied, it
+        # keeps nothing alive (and no cycle goes through the error's traceback).
+        error = message.error
         result: T = message.value  # type: ignore[assignment] # what function() returned
+        message.error = message.value = None
+        if error is not None:
+            raise error
         return result
 
     def wait(self, awaitable: Awaitable[T]) -> T:
@@ -107,23 +118,40 @@ class SyncRunner:
                 "SyncRunner.wait() called outside the runner: this is a bug in aiobt, "
                 "please report it"
             )
-        if self.on_suspend is not None:
-            self.on_suspend()
+        self.suspended = True
         try:
             result: T = driver.switch(awaitable)
         finally:
-            if self.on_resume is not None:
-                self.on_resume()
+            self.suspended = False
         return result
 
-    def _serve(self, function: Callable[[], object]) -> None:
-        while True:
-            try:
-                done = _Done(function(), None)
-            except GreenletExit:
-                raise
-            except BaseException as exc:  # the driver re-raises it in its own task
-                done = _Done(None, exc)
-            driver = self._driver
-            assert driver is not None
-            function = driver.switch(done)
+
+def _serve(runner: weakref.ref[SyncRunner]) -> None:
+    """The worker's loop: run each function ``SyncRunner.run()`` hands over, send back
+    ``_Done``.
+
+    It holds its runner weakly, and nothing of a function once it returned: the runner
+    holds the worker, and a strong reference from the worker's frame would make a cycle. A
+    runner that is dropped drops its worker, which greenlet ends by raising
+    ``GreenletExit`` where it waits.
+    """
+    while True:
+        owner = runner()
+        assert owner is not None  # its run() is waiting for this
+        function = owner._function
+        owner._function = None
+        del owner
+        try:
+            assert function is not None
+            done = _Done(function(), None)
+        except GreenletExit:
+            raise
+        except BaseException as exc:  # the driver re-raises it in its own task
+            done = _Done(None, exc)
+        del function
+        owner = runner()
+        assert owner is not None
+        driver = owner._driver
+        del owner
+        assert driver is not None
+        driver.switch(done)

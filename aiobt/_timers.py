@@ -94,8 +94,12 @@ class TimerHeap:
         return due
 
     def clear(self) -> None:
+        """Drop every timer: their callbacks never run (a node holding a handle holds
+        nothing through it: the callback is a bound method of that node)."""
         for entry in self._entries:
-            entry[2]._heap = None
+            handle = entry[2]
+            handle._heap = None
+            handle.callback = None
         self._entries.clear()
         self._cancelled = 0
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import enum
 import gc
 import types
+import weakref
 from collections.abc import Iterator
 from typing import Any, ClassVar
 
@@ -80,6 +81,8 @@ def normal(value: Any, depth: int = 0) -> Any:
         return "context"
     if isinstance(value, enum.Enum):
         return value
+    if isinstance(value, weakref.ref):  # a node's link to its parent
+        return ("weak", normal(value(), depth))
     if isinstance(value, types.MethodType):  # a callback bound once per node
         return ("bound", normal(value.__self__, depth), value.__func__)
     if isinstance(value, Conditions):  # a plan's trees share SharedConditions (read only)

@@ -100,7 +100,7 @@ def describe(tree: aiobt.Tree) -> list[tuple[Any, ...]]:
                 None
                 if conditions is None
                 else tuple(getattr(conditions, slot) for slot in Conditions.__slots__),
-                node._parent.full_path if node._parent is not None else None,
+                parent.full_path if (parent := node._parent_node()) is not None else None,
             )
         )
     return rows

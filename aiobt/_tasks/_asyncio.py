@@ -26,6 +26,7 @@ __all__ = ("AsyncioActionTasks",)
 import asyncio
 import collections.abc
 import contextvars
+import functools
 import importlib
 import sys
 from collections.abc import Coroutine, Generator
@@ -90,8 +91,9 @@ class AsyncioActionTasks(ActionTasks):
         # A task that has not taken its first step (3.10) sees ``run.halted`` when it does.
         if run.started and isinstance(task, asyncio.Task) and not task.done():
             if run.scope is None:
-                run.scope = _root_scope(task)
-                _cancel_quietly(run.scope, run.cancel_reason)
+                scope = run.scope = _root_scope(task)
+                run.add_waiter(functools.partial(_release_root_scope, task, scope))
+                _cancel_quietly(scope, run.cancel_reason)
             else:
                 run.scope.cancel(run.cancel_reason)
 
@@ -118,6 +120,18 @@ def _root_scope(task: asyncio.Task[Any]) -> anyio.CancelScope:
         scope._child_scopes.add(outermost)
     result: anyio.CancelScope = scope
     return result
+
+
+def _release_root_scope(task: asyncio.Task[Any], scope: Any) -> None:
+    """Once the task has ended: the scope ``_root_scope`` made lets go of it, as an anyio
+    scope does on exit (this one is never entered). Kept, its links would keep the task,
+    and the action's tree through it, alive for ever: anyio's task states (weakly keyed by
+    the task) hold the scope."""
+    scope._host_task = None
+    scope._tasks.discard(task)
+    state = _ANYIO_ASYNCIO._task_states.get(task)
+    if state is not None and state.cancel_scope is scope:
+        state.cancel_scope = None
 
 
 def _cancel_quietly(scope: Any, reason: str) -> None:

@@ -119,6 +119,9 @@ class ActionRun:
 
     def finish(self) -> None:
         self.done = True
+        # The task holds the run (through its body) until it ends, and the node holds it
+        # until its next tick: links back to them would be cycles keeping a dropped tree.
+        self.task = None
         if not self.started:
             self.first_step_done()
         if self._end_waiters is not None:
@@ -126,9 +129,11 @@ class ActionRun:
             self._end_waiters = None
         owner = self.owner
         if owner is not None:
+            self.owner = None
             owner.live.discard(self)
         on_done = self.on_done
         if on_done is not None:
+            self.on_done = None  # called once
             on_done(self)
 
     def add_waiter(self, callback: Callable[[], None], *, started: bool = False) -> None:

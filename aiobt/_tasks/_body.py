@@ -61,6 +61,11 @@ class _Forward:
                     yielded = send(sent)
                 except StopIteration as stop:
                     return stop.value
+                except BaseException:
+                    # A trio outcome holds the exception, whose traceback holds this frame:
+                    # kept, it would make a cycle that keeps the tree for the collector.
+                    del sent
+                    raise
 
 
 def _is_halt(run: ActionRun, exc: object) -> bool:
@@ -216,6 +221,9 @@ class ScopelessBody(collections.abc.Coroutine):  # type: ignore[type-arg]
                 run.finish()
                 raise
             run.value = None
+            # Caught for good: its traceback holds this frame, which holds it (``exc``), a
+            # cycle that would keep the action's tree for the garbage collector.
+            cancelled.__traceback__ = None
         except BaseException as fatal:
             _keep_fatal(run, fatal)
         run.finish()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 __all__ = ("ControlNode",)
 
+import weakref
 from collections.abc import Iterator
 from typing import ClassVar
 
@@ -30,7 +31,7 @@ class ControlNode(TreeNode):
         self.children: list[TreeNode] = []
 
     def add_child(self, child: TreeNode) -> None:
-        child._parent = self
+        child._parent = weakref.ref(self)  # weak: see TreeNode._parent
         child._child_index = len(self.children)
         self.children.append(child)
 

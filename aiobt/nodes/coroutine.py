@@ -104,7 +104,6 @@ class CoroActionNode(ActionNodeBase):
         self._run: ActionRun | None = None
         #: The name of every task this node starts (made at its first start).
         self._task_name: str | None = None
-        self._on_task_end = self._task_ended  # one bound method, not one per run
 
     async def run(self) -> object:
         """The action. Default: the registered function, called with this node."""
@@ -126,7 +125,7 @@ class CoroActionNode(ActionNodeBase):
             name = self._task_name
             if name is None:
                 name = self._task_name = task_name(self)
-            run = self._run = ActionRun(self, self._on_task_end, name)
+            run = self._run = ActionRun(self, self._task_ended, name)
             coro = self._coroutine()
             try:
                 context.start_action(run, coro)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 __all__ = ("DecoratorNode",)
 
+import weakref
 from collections.abc import Iterator
 from typing import ClassVar
 
@@ -42,7 +43,7 @@ class DecoratorNode(TreeNode):
     def set_child(self, child: TreeNode) -> None:
         if self._child is not None:
             raise LogicError(f"the decorator '{self.full_path}' already has a child")
-        child._parent = self
+        child._parent = weakref.ref(self)  # weak: see TreeNode._parent
         self._child = child
 
     def iter_children(self) -> Iterator[TreeNode]:

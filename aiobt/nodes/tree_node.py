@@ -9,6 +9,7 @@ from __future__ import annotations
 __all__ = ("Conditions", "NodeConfig", "SharedConditions", "TreeNode")
 
 import functools
+import weakref
 from collections.abc import Callable, Iterator, Mapping
 from time import perf_counter
 from typing import TYPE_CHECKING, Any, ClassVar, Protocol
@@ -250,7 +251,10 @@ class TreeNode:
         #: recorded as ``node, prev, status`` appended to its sink (observers/_recorder.py).
         self._trace: _Trace | None = None
         self._context: TreeContext | None = None
-        self._parent: TreeNode | None = None
+        #: A weak reference to the parent (None for a root): the parent holds its children,
+        #: and a strong link back would make every tree a reference cycle, left for the
+        #: garbage collector to free once dropped. See ``_parent_node()``.
+        self._parent: weakref.ref[TreeNode] | None = None
         #: This node's index among its parent's children.
         self._child_index = 0
         #: Invariant: True only while RUNNING and waiting on a task or a timer, when ticking
@@ -594,16 +598,26 @@ class TreeNode:
         While a tick waits (for a halted task's cleanup) the tree must not change under it:
         the wake-up is applied when that tick is over."""
         context = self._context
-        if context is not None and context.suspended:
+        if context is not None and context.runner.suspended:
             context.late_wakes.append(self)
             return
-        node: TreeNode | None = self
-        while node is not None and node._quiet:
+        node = self
+        while node._quiet:
             node._quiet = False
-            parent = node._parent
-            if parent is not None:
-                parent._child_woke(node._child_index)
+            link = node._parent
+            if link is None:
+                return
+            parent = link()
+            if parent is None:  # a node kept after its tree was dropped
+                return
+            parent._child_woke(node._child_index)
             node = parent
+
+    def _parent_node(self) -> TreeNode | None:
+        """The parent, or None for a root, or when the parent is gone: a node kept after its
+        tree was dropped keeps its children (it holds them) but not its parent."""
+        link = self._parent
+        return link() if link is not None else None
 
     def _may_be_quiet(self) -> bool:
         """A RUNNING node may be quiet only without ``_while``: that one is evaluated on

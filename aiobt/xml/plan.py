@@ -34,6 +34,7 @@ import functools
 import keyword
 import sys
 import types
+import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Final, NamedTuple, TypeAlias
@@ -212,6 +213,7 @@ def instantiate(
     append = nodes.append
     new_config = NodeConfig.__new__
     new_object = object.__new__
+    weak = weakref.ref
     templates: list[NodeTemplate | None] = plan.templates
     taken: list[NodeTemplate | None] | None = None
     if not templates:  # the plan's first tree: its nodes give the templates
@@ -278,7 +280,7 @@ def instantiate(
         if attach == APPEND:
             owner = nodes[parent]
             children = owner.children
-            node._parent = owner
+            node._parent = weak(owner)  # one weak reference per parent (CPython reuses it)
             node._child_index = len(children)
             children.append(node)
         elif attach == ADD_CHILD:
@@ -381,6 +383,8 @@ def node_template(
     constants = dict(state)
     constants["registration_id"] = registration_id
     constants["_element"] = element
+    # Replaced per tree: the plan must not keep this tree's config (and its blackboard).
+    constants["config"] = constants["_context"] = constants["_conditions"] = None
     return NodeTemplate(
         cls,
         _filler(names),

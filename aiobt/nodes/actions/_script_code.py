@@ -41,6 +41,9 @@ class ScriptCode:
     text from the blackboard: when the node is created (the entry must exist and hold text)
     and again on every tick, re-parsing only when the text changed.
 
+    It holds no reference to its node (the node holds it: a cycle would keep a dropped
+    tree for the garbage collector); the node passes itself to ``current()``.
+
     Args:
         node: the node that owns the port.
         owner: the node kind named in errors (``"Script"``, ``"ScriptCondition"``).
@@ -58,7 +61,6 @@ class ScriptCode:
         "_allow_empty",
         "_condition",
         "_key",
-        "_node",
         "_owner",
         "_text",
         "dynamic",
@@ -68,7 +70,6 @@ class ScriptCode:
     def __init__(
         self, node: TreeNode, owner: str, *, allow_empty: bool, condition: bool = False
     ) -> None:
-        self._node = node
         self._owner = owner
         self._allow_empty = allow_empty
         self._condition = condition
@@ -80,10 +81,11 @@ class ScriptCode:
         #: Invariant: ``script`` is the compiled form of ``_text`` (None for ``""``).
         self._text = ""
         self.script: CompiledScript | None = None
-        self._load(self._read(LogicError))
+        self._load(self._read(node, LogicError))
 
-    def current(self) -> CompiledScript | None:
-        """The script to run now: re-read from the blackboard when the code is dynamic.
+    def current(self, node: TreeNode) -> CompiledScript | None:
+        """The script ``node`` (the owner) runs now: re-read from the blackboard when the
+        code is dynamic.
 
         Raises:
             ScriptError: the entry holding the code is missing or empty.
@@ -91,18 +93,17 @@ class ScriptCode:
         """
         if self.dynamic:
             try:
-                text = self._read(ScriptError)
+                text = self._read(node, ScriptError)
                 if text != self._text:
                     self._load(text)
             except ScriptError as exc:
-                self._node._locate_script_error(exc, None, CODE)
+                node._locate_script_error(exc, None, CODE)
                 raise
             except ScriptSyntaxError as exc:
-                raise exc.located(self._node._attribute_location(CODE)) from None
+                raise exc.located(node._attribute_location(CODE)) from None
         return self.script
 
-    def _read(self, error: type[LogicError] | type[ScriptError]) -> str:
-        node = self._node
+    def _read(self, node: TreeNode, error: type[LogicError] | type[ScriptError]) -> str:
         key = self._key
         if key is not None:
             # Fast path that skips get_input: the port is untyped or a string.

@@ -29,7 +29,6 @@ class TimerActionNode(StatefulActionNode):
         self._timer: TimerHandle | None = None
         #: Set by the timer callback; consumed by _timer_fired().
         self._fired = False
-        self._timer_callback = self._on_timer  # one bound method, not one per start
 
     def _start_timer(self, seconds: float) -> NodeStatus:
         context = self._context
@@ -39,7 +38,7 @@ class TimerActionNode(StatefulActionNode):
             )
         self._cancel_timer()
         self._fired = False
-        self._timer = context.call_later(seconds, self._timer_callback)
+        self._timer = context.call_later(seconds, self._on_timer)
         self._quiet = self._may_be_quiet()
         return RUNNING
 

@@ -55,7 +55,7 @@ class ScriptNode(SyncActionNode):
 
     def tick(self) -> NodeStatus:
         code = self._code
-        script = code.current() if code.dynamic else code.script
+        script = code.current(self) if code.dynamic else code.script
         if script is not None:
             config = self.config
             try:

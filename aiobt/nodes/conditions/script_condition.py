@@ -63,7 +63,7 @@ class ScriptCondition(ConditionNode):
 
     def tick(self) -> NodeStatus:
         code = self._code
-        script = code.current() if code.dynamic else code.script
+        script = code.current(self) if code.dynamic else code.script
         # Invariant: allow_empty=False, so a ScriptCode always holds a script here.
         assert script is not None, "this is a bug in aiobt, please report it"
         config = self.config
