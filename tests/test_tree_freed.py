@@ -15,10 +15,12 @@ and timers are pending, on asyncio and trio.
 
 from __future__ import annotations
 
+import ast
 import gc
 import weakref
-from collections.abc import Callable, Iterator
+from collections.abc import Awaitable, Callable, Iterator
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Any
 
 import anyio
@@ -37,66 +39,21 @@ from aiobt.nodes.tree_node import NodeConfig
 SUCCESS = NodeStatus.SUCCESS
 RUNNING = NodeStatus.RUNNING
 
-MISSION = """<root BTCPP_format="4" main_tree_to_execute="Mission">
-  <BehaviorTree ID="Mission">
-    <Sequence name="mission">
-      <Script code="battery := 100; attempts := 0; state := 'start'"/>
-      <SetBlackboard output_key="home" value="dock"/>
-      <SubTree ID="GoTo" name="to_pick" target="{pick}" speed="0.5"/>
-      <SubTree ID="Pick" object="{item}" _skipIf="battery &lt; 10"/>
-      <SubTree ID="GoTo" name="to_drop" target="{drop}" speed="1.0"/>
-      <Fallback name="place">
-        <Sequence _successIf="state == 'placed'">
-          <Check _skipIf="attempts &gt; 3"/>
-          <Act _post="state := 'placed'"/>
-        </Sequence>
-        <ForceSuccess><Act _onSuccess="attempts += 1"/></ForceSuccess>
-      </Fallback>
-      <SubTree ID="Report" _autoremap="true"/>
-      <Precondition if="battery &gt; 5" else="FAILURE"><Act/></Precondition>
-      <Script code="state := 'done'" _skipIf="state == 'done'"/>
-    </Sequence>
-  </BehaviorTree>
-  <BehaviorTree ID="GoTo">
-    <Sequence>
-      <Script code="goal := target; tries := 0"/>
-      <RetryUntilSuccessful num_attempts="3">
-        <Fallback>
-          <Check _skipIf="speed &gt; 2.0"/>
-          <Sequence>
-            <Act _post="tries += 1"/>
-            <Inverter><Check/></Inverter>
-          </Sequence>
-        </Fallback>
-      </RetryUntilSuccessful>
-      <Act _while="tries &lt; 5" _onSuccess="at := goal"/>
-    </Sequence>
-  </BehaviorTree>
-  <BehaviorTree ID="Pick">
-    <Sequence>
-      <Check _skipIf="object == ''"/>
-      <Repeat num_cycles="2"><Act _post="grips := 1"/></Repeat>
-      <Fallback>
-        <Check/>
-        <Act/>
-      </Fallback>
-    </Sequence>
-  </BehaviorTree>
-  <BehaviorTree ID="Report">
-    <Sequence>
-      <Script code="report := state + ' at ' + home"/>
-      <Act _skipIf="battery &gt; 50"/>
-      <Fallback><Check _skipIf="report == ''"/><Act _post="reported := true"/></Fallback>
-    </Sequence>
-  </BehaviorTree>
-  <TreeNodesModel>
-    <SubTree ID="GoTo">
-      <input_port name="target"/>
-      <input_port name="speed" default="0.3"/>
-    </SubTree>
-    <SubTree ID="Pick"><input_port name="object"/></SubTree>
-  </TreeNodesModel>
-</root>"""
+
+def benchmark_mission() -> str:
+    """The 49-node tree of ``benchmarks/bench_create.py`` (its row create_tree/49), read
+    from the benchmark's source."""
+    source = (Path(__file__).parents[1] / "benchmarks" / "bench_create.py").read_text()
+    for statement in ast.parse(source).body:
+        if isinstance(statement, ast.Assign) and any(
+            isinstance(target, ast.Name) and target.id == "MISSION" for target in statement.targets
+        ):
+            text: str = ast.literal_eval(statement.value)
+            return text
+    raise AssertionError("benchmarks/bench_create.py has no MISSION")
+
+
+MISSION = benchmark_mission()
 
 #: Every built-in node type. ``{wait_ms}`` is how long the timers (Sleep, Delay) wait and
 #: ``Work`` (a coroutine action) sleeps: short to run it to completion, long to halt it
@@ -275,54 +232,52 @@ def test_tree_from_text_is_freed_when_dropped() -> None:
     check_created(lambda: factory.create_tree_from_text(MISSION))
 
 
-async def test_mission_tree_is_freed_after_running() -> None:
-    factory = mission_factory()
+async def check_ran(
+    make: Callable[[], aiobt.Tree], run: Callable[[aiobt.Tree], Awaitable[None]]
+) -> None:
     with no_collector():
-        for _ in range(2):
-            tree = mission_tree(factory)
-            assert await tree.tick_while_running() is SUCCESS
+        for _ in range(2):  # the plan's first tree, and one copied from its templates
+            tree = make()
+            await run(tree)
             refs = watch(tree)
             del tree
             assert_freed(refs)
+
+
+async def test_mission_tree_is_freed_after_running() -> None:
+    factory = mission_factory()
+
+    async def run(tree: aiobt.Tree) -> None:
+        assert await tree.tick_while_running() is SUCCESS
+
+    await check_ran(lambda: mission_tree(factory), run)
 
 
 async def test_tree_of_every_node_type_is_freed_after_running() -> None:
     factory = every_node_factory()
-    with no_collector():
-        for _ in range(2):
-            tree = every_node_tree(factory, 1)
-            assert await tree.tick_while_running(sleep=0.001) is SUCCESS
-            assert tree.root_blackboard().get("copy") == 3  # the remapped "result"
-            refs = watch(tree)
-            del tree
-            assert_freed(refs)
+
+    async def run(tree: aiobt.Tree) -> None:
+        assert await tree.tick_while_running(sleep=0.001) is SUCCESS
+        assert tree.root_blackboard().get("copy") == 3  # the remapped "result"
+
+    await check_ran(lambda: every_node_tree(factory, 1), run)
 
 
-async def test_tree_is_freed_after_a_halt_with_tasks_and_timers_pending() -> None:
+@pytest.mark.parametrize("halt", [True, False], ids=["halt_tree", "scope_exit"])
+async def test_tree_is_freed_after_a_halt_with_tasks_and_timers_pending(halt: bool) -> None:
+    """Halted by ``halt_tree()``, or by the scope's exit, while ``Work`` (a coroutine
+    action), Sleep, Delay and Timeout wait."""
     factory = every_node_factory()
-    with no_collector():
-        for _ in range(2):
-            tree = every_node_tree(factory, 100_000)
-            async with tree:
-                await run_to_the_timers(tree)
+
+    async def run(tree: aiobt.Tree) -> None:
+        async with tree:
+            await run_to_the_timers(tree)
+            if halt:
                 await tree.halt_tree()
-            assert tree.root_blackboard().get("work_halted") == "yes"
-            refs = watch(tree)
-            del tree
-            assert_freed(refs)
+        assert tree.root_blackboard().get("work_halted") == "yes"
+        assert tree.root_blackboard().get("halted") == "yes"
 
-
-async def test_tree_is_freed_when_its_scope_closes_on_pending_tasks() -> None:
-    factory = every_node_factory()
-    with no_collector():
-        for _ in range(2):
-            tree = every_node_tree(factory, 100_000)
-            async with tree:
-                await run_to_the_timers(tree)
-            assert tree.root_blackboard().get("halted") == "yes"
-            refs = watch(tree)
-            del tree
-            assert_freed(refs)
+    await check_ran(lambda: every_node_tree(factory, 100_000), run)
 
 
 async def run_to_the_timers(tree: aiobt.Tree) -> None:
