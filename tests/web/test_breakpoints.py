@@ -12,7 +12,7 @@ import httpx
 from aiobt import BehaviorTreeFactory, NodeStatus
 from aiobt.web.breakpoints import Breakpoints
 
-from .conftest import WAIT, Gates, serve, web
+from .conftest import WAIT, Gates, Served, serve, web
 from .test_app import events
 
 MAIN = """<root BTCPP_format="4" main_tree_to_execute="Main">
@@ -33,6 +33,16 @@ def _pauses(response: httpx.Response) -> Iterator[object]:
     for kind, data in events(response):
         if kind == "breakpoints":
             yield data["paused"]
+
+
+def _paused_at_arrive(served: Served, response: httpx.Response) -> Iterator[object]:
+    """With the breakpoint on "arrive" set and the tree started: open the gate before it,
+    see the stream say "not paused", then "paused at arrive"; the stream's next pauses."""
+    pauses = _pauses(response)
+    assert next(pauses) is None
+    served.gates.open("drive")
+    assert next(pauses) == ARRIVE
+    return pauses
 
 
 def test_refused_without_the_permission() -> None:
@@ -76,10 +86,7 @@ def test_pause_before_the_node_then_continue() -> None:
         )
         result = served.run(tree)
         with client.stream("GET", "api/events") as response:
-            pauses = _pauses(response)
-            assert next(pauses) is None
-            served.gates.open("drive")
-            assert next(pauses) == ARRIVE
+            pauses = _paused_at_arrive(served, response)
             # Paused before the tick: "arrive" is not ticked yet, the root still RUNNING,
             # and the server (same event loop) answers.
             state = client.get("api/trees/0/breakpoints").json()
@@ -109,10 +116,7 @@ def test_removing_the_breakpoint_a_tick_waits_at_ends_the_pause_in_its_reply() -
         client.put(f"api/trees/0/breakpoints/{ARRIVE}")
         result = served.run(tree)
         with client.stream("GET", "api/events") as response:
-            pauses = _pauses(response)
-            assert next(pauses) is None
-            served.gates.open("drive")
-            assert next(pauses) == ARRIVE
+            pauses = _paused_at_arrive(served, response)
             cleared = client.delete(f"api/trees/0/breakpoints/{ARRIVE}")
             assert cleared.json() == {"breakpoints": [], "paused": None, "version": 4}
             assert next(pauses) is None
