@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import ast
 import gc
+import sys
 import weakref
 from collections.abc import Awaitable, Callable, Iterator
 from contextlib import contextmanager
@@ -24,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import anyio
+import anyio.lowlevel
 import pytest
 from greenlet import greenlet
 
@@ -232,6 +234,15 @@ def test_tree_from_text_is_freed_when_dropped() -> None:
     check_created(lambda: factory.create_tree_from_text(MISSION))
 
 
+#: From Python 3.12 on, a cancellation that anyio or trio raise and catch in their own code
+#: (a task group's exit, the deadline inside ``trio.sleep``) stays in a reference cycle with
+#: the frames of its traceback, and those frames' callers (``f_back``) reach the action's
+#: frames and the tree's; on asyncio the loop also holds that cancellation until its next
+#: step. A tree that ran actions is then freed by the collector after that step, not by
+#: reference counting alone. Before 3.12 nothing of it is in a cycle.
+CAUGHT_CANCELLATIONS_HOLD_FRAMES = sys.version_info >= (3, 12)
+
+
 async def check_ran(
     make: Callable[[], aiobt.Tree], run: Callable[[aiobt.Tree], Awaitable[None]]
 ) -> None:
@@ -241,7 +252,14 @@ async def check_ran(
             await run(tree)
             refs = watch(tree)
             del tree
-            assert_freed(refs)
+            if CAUGHT_CANCELLATIONS_HOLD_FRAMES:
+                # No leak: after a few loop steps, what those cycles hold is collected.
+                for _ in range(3):
+                    await anyio.lowlevel.checkpoint()
+                gc.collect()
+                assert alive(refs) == []
+            else:
+                assert_freed(refs)
 
 
 async def test_mission_tree_is_freed_after_running() -> None:
