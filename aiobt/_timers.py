@@ -13,7 +13,7 @@ import bisect
 import heapq
 import itertools
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from typing import Final
 
 #: A heap with more cancelled entries than this, and more cancelled than live ones, is
@@ -87,14 +87,21 @@ class TimerHeap:
     def pop_due(self, now: float) -> list[Callable[[], None]]:
         """Remove and return the callbacks of every live timer due at ``now``, in order."""
         entries = self._entries
-        due: list[Callable[[], None]] = []
-        popped = 0
+        taken: list[tuple[float, int, TimerHandle]] = []
         while entries and entries[0][0] <= now:
-            if popped == _POPS_BEFORE_SORTING:
-                self._take(self._sorted_due(now), due)
+            if len(taken) == _POPS_BEFORE_SORTING:
+                taken += self._sorted_due(now)
                 break
-            popped += 1
-            self._take((heapq.heappop(entries),), due)
+            taken.append(heapq.heappop(entries))
+        due: list[Callable[[], None]] = []
+        for _, _, handle in taken:
+            callback = handle.callback
+            if callback is None:
+                self._cancelled -= 1
+            else:
+                handle.callback = None
+                handle._heap = None
+                due.append(callback)
         return due
 
     def _sorted_due(self, now: float) -> list[tuple[float, int, TimerHandle]]:
@@ -109,19 +116,6 @@ class TimerHeap:
         due = entries[:end]
         del entries[:end]
         return due
-
-    def _take(
-        self, entries: Iterable[tuple[float, int, TimerHandle]], due: list[Callable[[], None]]
-    ) -> None:
-        for entry in entries:
-            handle = entry[2]
-            callback = handle.callback
-            if callback is None:
-                self._cancelled -= 1
-            else:
-                handle.callback = None
-                handle._heap = None
-                due.append(callback)
 
     def clear(self) -> None:
         """Drop every timer: their callbacks never run (a node holding a handle holds

@@ -57,14 +57,20 @@ class StatefulActionNode(ActionNodeBase):
 
     def tick(self) -> NodeStatus:
         status = self.status
+        # A NodeStatus is taken as it is, without a call to to_status (10,000 Sleeps armed in
+        # one tick are 10,000 of these).
         if status is IDLE:
             self._halt_requested = False
-            result = to_status(self.on_start(), self)
+            result = self.on_start()
+            if type(result) is not NodeStatus:
+                result = to_status(result, self)
             if result is IDLE:
                 raise LogicError("StatefulActionNode::on_start() must not return IDLE")
             return result
         if status is RUNNING:
-            result = to_status(self.on_running(), self)
+            result = self.on_running()
+            if type(result) is not NodeStatus:
+                result = to_status(result, self)
             if result is IDLE:
                 raise LogicError("StatefulActionNode::on_running() must not return IDLE")
             return result

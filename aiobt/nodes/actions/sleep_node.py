@@ -9,10 +9,8 @@ from typing import ClassVar, Final
 from ...errors import BlackboardError
 from ...ports import PortsList, input_port
 from ...status import NodeStatus
-from ..coroutine import StatefulActionNode
 from ._timer_action import TimerActionNode
 
-IDLE = NodeStatus.IDLE
 RUNNING = NodeStatus.RUNNING
 SUCCESS = NodeStatus.SUCCESS
 
@@ -49,24 +47,6 @@ class SleepNode(TimerActionNode):
     """
 
     ports: ClassVar[PortsList] = (input_port(MSEC, int, type_name="unsigned int"),)
-
-    def __init_subclass__(cls, **kwargs: object) -> None:
-        super().__init_subclass__(**kwargs)
-        if cls.on_start is not SleepNode.on_start or cls.on_running is not SleepNode.on_running:
-            # The tick below calls this class's own on_start()/on_running() only.
-            cls.tick = StatefulActionNode.tick  # type: ignore[method-assign]
-
-    def tick(self) -> NodeStatus:
-        """``StatefulActionNode.tick`` without the checks of what ``on_start`` and
-        ``on_running`` return (always SUCCESS or RUNNING here): the tick that arms the
-        timers of 10,000 Sleeps is mostly this."""
-        status = self.status
-        if status is IDLE:
-            self._halt_requested = False
-            return self.on_start()
-        if status is RUNNING:
-            return SUCCESS if self._timer_fired() else RUNNING
-        return status
 
     def on_start(self) -> NodeStatus:
         try:
